@@ -20,8 +20,10 @@ Two methods give the same numbers (to about 1e-9 of each; the tests hold
 them to it on several chains):
 
 - ``"fast"`` (default): the whole family of ramp times in vectorised passes
-  (`rampsys.family`: the state at each ramp's end by block stepping, the
-  metrics after it from the free response of all those states at once);
+  (`rampsys.family`: the state at each ramp's end from the impulse
+  response's moments for the T* search, by block stepping for the rows,
+  whose peaks during the ramp need its response; the metrics after it from
+  the free response of all those states at once);
 - ``"simulate"``: one `rampsys.Chain.simulate` per ramp time, for
   cross-checks.
 

@@ -13,31 +13,43 @@ after the ramp:
   e_0 at the ramp's end, and every output after the ramp is linear in e_0:
   ``y[end + k] - y_final = C A^k e_0``.
 
-So the family over ramp times takes two vectorised passes, with no
-approximation beyond rounding:
+So the family over ramp times needs, per ramp time, the state at the
+ramp's end and then one vectorised pass of free responses:
 
-1. **the state at each ramp's end**, for all ramp times at once, by block
-   stepping (`rampsys.fast.Lifted.run`, the lifted recursion that
-   `simulate`'s fast path uses) of the ramps stacked as rows of one matrix,
-   each padded in front with rest cycles to a common length (at rest the
-   padding changes nothing);
+1. **the state at each ramp's end.** For the residuals alone
+   (`residuals`, which the T* search calls), it comes from moments of the
+   chain's impulse response, with no pass over the ramp (`_Moments`). The
+   front end computes a ramp as a polynomial in time (`rampsys.ramp`; the
+   half-cosine as its Taylor polynomial), so the input m cycles before the
+   ramp's end is x_f + Q(m / rate), Q of degree d, and the state's
+   deviation after K ramp cycles is ``-dx A^K x_rest + sum_j q_j S_j(K)``
+   with ``S_j(K) = sum_{m<=K} A^(m-1) B (m / rate)^j``. The S_j are built
+   once per chain and degree, block by block (the lifted recursion's
+   A^L), as prefix sums over blocks and a table for the partial block;
+   every binomial expansion in them adds positive weights. A ramp time
+   then costs a few small products instead of its N cycles. Measured
+   against one-cycle stepping in extended precision, the states agree to
+   1e-10 of each output on the test chains; on the default chain the
+   swing at a 47 s ramp's end is 1.6e-9 from it where block stepping is
+   1.3e-7. For the rows (`rows`), whose peaks during the ramp need the
+   response itself, it comes from block stepping (`rampsys.fast.Lifted.run`,
+   the lifted recursion that `simulate`'s fast path uses) of the front
+   end's own samples (`rampsys.ramp_signal`), the ramps stacked as rows of
+   one matrix, each padded in front with rest cycles to a common length
+   (at rest the padding changes nothing), outputs kept. (The same moments
+   could give those outputs at (d + 1)^2 products a cycle, but their
+   expansion loses two digits against stepping on the GS-13 reading and the
+   table's second difference, so they are not used there.)
 2. **the free response** of all those states at once, a matrix of initial
-   states propagated block by block (`rampsys.fast.Lifted.free`), reduced
-   on the fly to the metrics' maxima over each run's window (the same
-   window `simulate` would see: up to ``at + T + settle``).
+   states propagated block by block (`_block_states`), reduced on the fly
+   to the metrics' maxima over each run's window (the same window
+   `simulate` would see: up to ``at + T + settle``).
 
 A modal decomposition (eigenvalues and residues) would be cheaper still,
 but the shipped ham-isi models with a foton blend have eigenvector matrices
-with condition numbers near 1e10, so it is not used: the lifted recursion
-is the state-space recursion itself, regrouped, and agrees with one-cycle
-stepping to about 1e-12 of each signal. A closed form for polynomial ramps
-(the response to t^n through the poles) cancels catastrophically for poles
-much slower than the ramp, as the blend's are.
-
-Per run this costs the ramp's N cycles once (not the ramp plus the settling
-window again per metric), and the runs share every matrix product. The
-rows' peaks during the ramp come from the same pass (outputs kept), so one
-row costs about the ramp alone.
+with condition numbers near 1e10, so it is not used; nor is a closed form
+of the response to t^n through the poles, which cancels catastrophically
+for poles much slower than the ramp, as the blend's are.
 
 The table's settling time is the time from the ramp's start until the
 table stays within 1 % of the step of its target, for good: the free
@@ -54,7 +66,7 @@ import math
 
 import numpy as np
 
-from .ramp import ramp_signal
+from .ramp import _coefficients, clamp_ramp_time, ramp_form, ramp_signal
 
 __all__ = ["residuals", "rows", "step_horizon", "table_settling",
            "table_gain", "SETTLING_BAND"]
@@ -64,6 +76,9 @@ SETTLING_BAND = 0.01
 
 #: Largest number of samples (runs x cycles) a batch holds at once.
 _BATCH_SAMPLES = 2 ** 20
+
+#: Blocks of the table's free response followed at a time.
+_TAIL_CHUNK = 256
 
 #: Longest the table's settling is followed after the ramp, cycles.
 _MAX_SETTLING = 2 ** 24
@@ -80,6 +95,9 @@ class _Prepared:
         self.rate = chain.rate
         self.index = {name: labels.index(name) for name in labels}
         lifted = chain.lifted[0]        # shared with the chain's fast path
+        self.lifted = lifted
+        self._moments = {}
+        self.step_rows = {}             # (step, at, start, settle) -> row
         self.unit_rest = lifted.steady_state([1.0])
         self.dc = np.asarray(sys.C) @ self.unit_rest + np.asarray(sys.D)[:, 0]
         # During the ramp: the outputs whose peaks the metrics take; after
@@ -116,6 +134,130 @@ class _Prepared:
 
     def _select(self, lifted, names):
         return lifted.select([self.index[name] for name in names])
+
+    def moments(self, degree):
+        """The `_Moments` of ramp polynomials up to `degree`, built once."""
+        if degree not in self._moments:
+            self._moments[degree] = _Moments(self.lifted, self.rate, degree)
+        return self._moments[degree]
+
+
+class _Moments:
+    """The state at a ramp's end for any ramp time, in a few products, from
+    moments of the chain's impulse response (module notes: "the state at
+    the ramp's end").
+
+    In `Lifted`'s balanced coordinates, with ``h_m = A^(m-1) B`` and
+    ``t_m = m / rate``, the ramp's sample m cycles before its end is
+    ``x_f + Q(t_m)``, Q a polynomial of degree d (`_ramp_polynomials`), so
+    the state's deviation from the final rest after K ramp cycles is
+
+        e_K = -dx A^K x_rest + sum_j q_j S_j(K),   S_j(K) = sum_{m<=K} h_m t_m^j.
+
+    For ``K = b L + r`` (L the block), ``S_j(K) = G_j(r) + A^r sum_t C(j, t)
+    t_r^(j - t) P_t(b)``: G_j(r) the sums over one partial block (kept for
+    r = 0 .. L), P_t(b) = S_t(b L) the block-aligned sums, prefix sums of
+    ``W_t(b) = sum_p C(t, p) (b L / rate)^(t - p) Phi^b G_p(L)`` with Phi^b
+    by the block recursion (A^L as two doubles), grown as longer ramps are
+    asked for. Every binomial expansion adds positive weights; the only
+    cancellation is that of the ramp polynomial's own coefficients.
+    """
+
+    def __init__(self, lifted, rate, degree):
+        self.lifted, self.rate, self.degree = lifted, rate, degree
+        L = lifted.block
+        scale = lifted._scale
+        impulse = lifted._powers[:L] @ (lifted.B[:, 0] / scale)   # h_1..h_L
+        t = np.arange(1, L + 1) / rate
+        weights = t[:, None] ** np.arange(degree + 1)             # (L, d+1)
+        self.head = np.zeros((L + 1, degree + 1, lifted.nstates))
+        self.head[1:] = np.cumsum(weights[:, :, None] * impulse[:, None, :],
+                                  axis=0)
+        k = np.arange(degree + 1)
+        self.binomial = np.array([[math.comb(i, j) for j in k] for i in k],
+                                 dtype=float)                     # C(i, j)
+        rest = lifted.steady_state([1.0]) / scale
+        self.blocks = 0
+        self.prefix = np.zeros((1, degree + 1, lifted.nstates))  # P_t(0)
+        self.rest = np.empty((0, lifted.nstates))                # Phi^b rest
+        self._next = np.vstack([self.head[L], rest[None, :]])    # at block 0
+
+    def _grow(self, blocks):
+        # Phi^b G_p(L) and Phi^b x_rest up to b = blocks (doubling), then
+        # W_t(b) and the prefix sums P_t(b + 1).
+        if blocks <= self.blocks:
+            return
+        lifted, L, d = self.lifted, self.lifted.block, self.degree
+        count = max(blocks - self.blocks, self.blocks, 64)
+        states = _block_states(lifted, self._next * lifted._scale, count + 1)
+        self._next = states[:, count]
+        b = self.blocks + np.arange(count)
+        k = np.arange(d + 1)
+        lag = k[:, None] - k[None, :]                         # t - p
+        tb = (b * L / self.rate)[:, None, None] ** np.maximum(lag, 0)
+        weight = np.where(lag >= 0, self.binomial, 0.0) * tb  # (count, t, p)
+        W = np.einsum("btp,pbn->btn", weight, states[:d + 1, :count])
+        self.prefix = np.concatenate(
+            [self.prefix, self.prefix[-1] + np.cumsum(W, axis=0)])
+        self.rest = np.concatenate([self.rest, states[d + 1, :count]])
+        self.blocks += count
+
+    def ends(self, cycles, q, step):
+        """Deviation states (runs, states), unbalanced, after `cycles` ramp
+        cycles whose samples m cycles before the end are x_f + sum_j
+        q[run, j] t_m^j; `step` the bias change."""
+        lifted, L = self.lifted, self.lifted.block
+        b, r = np.divmod(np.asarray(cycles, dtype=int), L)
+        self._grow(int(b.max()) + 1)
+        k = np.arange(self.degree + 1)
+        lag = k[None, :] - k[:, None]                         # j - t
+        tr = (r / self.rate)[:, None, None] ** np.maximum(lag, 0)
+        shift = np.where(lag >= 0, self.binomial.T, 0.0) * tr  # (runs, t, j)
+        q_shift = np.einsum("rtj,rj->rt", shift, q)            # Q(t + t_r)
+        blocks = np.einsum("rt,rtn->rn", q_shift, self.prefix[b]) \
+            - step * self.rest[b]
+        e = np.einsum("rj,rjn->rn", q, self.head[r]) + np.einsum(
+            "rnm,rm->rn", lifted._powers[r], blocks)
+        return e * lifted._scale
+
+
+def _ramp_cycles(shape, ramp_time, rate):
+    """Cycles the front end's ramp of `ramp_time` s is under way before the
+    final value holds (`rampsys.ramp`): samples k = 1 .. N - 1 of its
+    N = int(rate T) cycles, none for a step (N < 2, or no polynomial)."""
+    form = ramp_form(shape) if isinstance(shape, str) else shape
+    N = int(rate * clamp_ramp_time(float(ramp_time))) \
+        if form.degree >= 0 else 0
+    return N - 1 if N >= 2 else 0
+
+
+def _ramp_polynomials(shape, step, ramp_times, rate, start):
+    """Per ramp time: the front end's ramp cycles K and the coefficients q
+    (runs, d + 1) of Q(t) = sample - x_f at t = m / rate, m cycles before
+    the ramp's end (`rampsys.ramp`'s own coefficients c, in centred time
+    tt = (N/2 - m) / rate, shifted to the end)."""
+    form = ramp_form(shape)
+    d = max(form.degree, 0)
+    final = start + step
+    k = np.arange(d + 1)
+    lag = k[:, None] - k[None, :]
+    binomial = np.where(lag >= 0, np.array(
+        [[math.comb(a, b) for b in k] for a in k], dtype=float), 0.0)
+    q = np.zeros((len(ramp_times), d + 1))
+    cycles = np.zeros(len(ramp_times), dtype=int)
+    for i, T in enumerate(ramp_times):
+        cycles[i] = _ramp_cycles(form, T, rate)
+        if not cycles[i]:
+            continue                    # a step
+        T = clamp_ramp_time(float(T))
+        N = cycles[i] + 1
+        c = np.array(_coefficients(form, start, final, T, float(N), rate,
+                                   None), dtype=float)
+        c[0] -= final
+        tau = N / (2.0 * rate)
+        # Q(t) = P(tau - t): q_j = (-1)^j sum_i C(i, j) c_i tau^(i - j)
+        q[i] = (-1.0) ** k * (c @ (binomial * tau ** np.maximum(lag, 0)))
+    return cycles, q
 
 
 def _dense_blocks(A, stride, block):
@@ -233,6 +375,13 @@ def residuals(chain, shape, step, ramp_times, metric, *, at=1.0, start=0.0,
     ndarray
         One residual per ramp time, m (rad).
 
+    Notes
+    -----
+    The state at each ramp's end comes from the impulse response's moments
+    (module notes), so a ramp time costs its window after the ramp only,
+    not its ramp: the first call for a shape's polynomial degree builds the
+    moments up to the longest ramp asked for (grown later as needed).
+
     Examples
     --------
     >>> import rampsys
@@ -247,20 +396,24 @@ def residuals(chain, shape, step, ramp_times, metric, *, at=1.0, start=0.0,
     times = np.atleast_1d(np.asarray(ramp_times, dtype=float))
     output = {"residual_swing": "swing",
               "residual_optic_swing": "optic"}[metric]
+    rate = prep.rate
+    offset = 0.0 if output == "optic" else \
+        prep.dc[prep.index["swing"]] * (start + step)
+    if prep.after_rows is None:         # no states: nothing rings
+        return np.full(times.size, abs(offset))
+    # The state at each ramp's end from the moments (no pass over the
+    # ramp), then the free response's maxima over each run's window.
+    cycles, q = _ramp_polynomials(shape, step, times, rate, start)
+    moments = prep.moments(q.shape[1] - 1)
+    end = int(round(at * rate)) + cycles
+    last = np.round((at + times + settle) * rate).astype(int)
     out = np.empty(times.size)
-    settle_cycles = settle * prep.rate
-    for batch in _batches(times, settle_cycles, prep.rate,
-                          8 * _BATCH_SAMPLES):
-        runs = _Runs(prep, shape, step, times[batch], at, start, settle)
-        _, e, _ = _states_at_end(prep, runs, prep.after, outputs=False)
-        offset = 0.0 if output == "optic" else \
-            prep.dc[prep.index["swing"]] * runs.final
-        if prep.after_rows is None:
-            out[batch] = abs(offset)
-            continue
-        out[batch] = _free_maxima(
-            prep, prep.residual_rows[output], e,
-            (runs.last - runs.end)[:, None], np.array([offset]))[:, 0]
+    for batch in _batches(times, settle * rate, rate, 8 * _BATCH_SAMPLES):
+        batch = np.array(batch)
+        e = moments.ends(cycles[batch], q[batch], step)
+        out[batch] = _free_maxima(prep, prep.residual_rows[output], e,
+                                  (last - end)[batch][:, None],
+                                  np.array([offset]))[:, 0]
     return out
 
 
@@ -290,7 +443,19 @@ def rows(chain, shape, step, ramp_times, *, at=1.0, start=0.0, settle):
     prep = _prepare(chain)
     times = np.atleast_1d(np.asarray(ramp_times, dtype=float))
     out = [None] * times.size
-    for batch in _batches(times, settle * prep.rate, prep.rate):
+    # A ramp of no cycles is a step whatever its shape: its row, once.
+    steps = [i for i, T in enumerate(times)
+             if _ramp_cycles(shape, T, prep.rate) == 0]
+    if steps:
+        key = (float(step), float(at), float(start), float(settle))
+        if key not in prep.step_rows:
+            runs = _Runs(prep, shape, step, [0.0], at, start, settle)
+            prep.step_rows[key] = _batch_rows(prep, runs)[0]
+        for i in steps:
+            out[i] = dict(prep.step_rows[key])
+    rest = [i for i in range(times.size) if out[i] is None]
+    for batch in _batches(times[rest], settle * prep.rate, prep.rate):
+        batch = [rest[i] for i in batch]
         runs = _Runs(prep, shape, step, times[batch], at, start, settle)
         for i, metrics in zip(batch, _batch_rows(prep, runs)):
             out[i] = metrics
@@ -314,27 +479,44 @@ def _batch_rows(prep, runs):
     # that all are maxima of a free response), and the table's tail.
     offsets = np.array([0.0, final_of["swing"], final_of["inertial"], 0.0,
                         0.0])
+    # The free response's states at its block starts, once for both the
+    # window's maxima and (its first chunk) the table's tail.
+    states = None if prep.after_rows is None else _block_states(
+        prep.table, e, max(int(np.max(windows)) // prep.table.block + 1,
+                           _TAIL_CHUNK + 1))
     after = np.abs(np.broadcast_to(offsets, (e.shape[0], 5))) \
         if prep.after_rows is None else _free_maxima(
             prep, prep.after_rows, e, np.stack(
                 [windows, windows, windows, windows - 1, windows - 2],
-                axis=1), offsets)
+                axis=1), offsets, states=states)
     first_table = e @ prep.table_start.T + target     # cycles end, end + 1
-    tail_overshoot, tail_last = _table_tail(prep, e, band, direction)
+    tail_overshoot, tail_last = _table_tail(prep, e, band, direction,
+                                            states=states)
+    # During the ramp, all runs at once: each run is padded in front with
+    # rest cycles (`_Runs.deviations`), where the outputs hold their rest
+    # values, which every maximum below includes anyway (the table's rest
+    # is outside its band and short of its target).
+    during = y + np.array([final_of[name] for name in prep.ramp_outputs]
+                          )[None, :, None]
+    # The table from the cycle before the ramp to the ramp's end + 1.
+    table = np.concatenate([np.full((e.shape[0], 1), rest_of["table"]),
+                            during[:, 0], first_table], axis=1)
+    velocity = np.max(np.abs(np.diff(table, axis=1)), axis=1) * rate
+    acceleration = np.max(np.abs(np.diff(table, 2, axis=1)), axis=1) \
+        * rate ** 2
+    past = table[:, :longest + 1] - target
+    past_ramp = np.max(past * direction, axis=1)
+    outside = np.abs(past) > band
+    pad = longest - np.array([r.size for r in runs.ramps])
+    last_inside_ramp = np.where(outside.any(axis=1), np.maximum(
+        longest - np.argmax(outside[:, ::-1], axis=1) - pad, 0), 0)
+    swing_during = np.max(np.abs(during[:, 1]), axis=1, initial=0.0)
+    inertial_during = np.max(np.abs(during[:, 2]), axis=1, initial=0.0)
     rows_out = []
     for i in range(e.shape[0]):
         ramp = runs.ramps[i].size
-        during = {name: y[i, j, longest - ramp:] + final_of[name]
-                  for j, name in enumerate(prep.ramp_outputs)}
-        # The table from the cycle before the ramp to the ramp's end + 1.
-        table = np.concatenate([[rest_of["table"]], during["table"],
-                                first_table[i]])
-        velocity = np.diff(table) * rate
-        acceleration = np.diff(table, 2) * rate ** 2
         overshoot, last_out = float(tail_overshoot[i]), tail_last[i]
-        past_ramp = (table[:ramp + 1] - target) * direction
-        overshoot = max(overshoot, float(np.max(past_ramp)), 0.0)
-        outside = np.flatnonzero(np.abs(table[:ramp + 1] - target) > band)
+        overshoot = max(overshoot, float(past_ramp[i]), 0.0)
         if last_out is None:
             settling = None
         elif last_out >= 0:
@@ -342,22 +524,19 @@ def _batch_rows(prep, runs):
         else:
             # within the band from the ramp's end on: the last cycle
             # outside is during the ramp (index 0 is the cycle before it)
-            settling = float(outside[-1] if outside.size else 0) / rate
+            settling = float(last_inside_ramp[i]) / rate
         optic, swing, inertial, vel_after, acc_after = after[i]
         rows_out.append({
-            "peak_table_velocity": float(max(np.max(np.abs(velocity)),
-                                             vel_after)),
-            "peak_table_acceleration": float(max(
-                np.max(np.abs(acceleration)), acc_after)),
-            "peak_optic_swing": float(max(
-                np.max(np.abs(during["swing"]), initial=0.0), swing,
-                abs(rest_of["swing"]))),
+            "peak_table_velocity": float(max(velocity[i], vel_after)),
+            "peak_table_acceleration": float(max(acceleration[i],
+                                                 acc_after)),
+            "peak_optic_swing": float(max(swing_during[i], swing,
+                                          abs(rest_of["swing"]))),
             "residual_optic_swing": float(optic),
             "residual_swing": float(swing),
             "ramp_end_time": float(runs.end[i] / rate),
-            "peak_inertial": float(max(
-                np.max(np.abs(during["inertial"]), initial=0.0), inertial,
-                abs(rest_of["inertial"]))),
+            "peak_inertial": float(max(inertial_during[i], inertial,
+                                       abs(rest_of["inertial"]))),
             "complete": True,           # the run always outlasts its ramp
             "table_overshoot": overshoot,
             "table_settling_time": settling,
@@ -365,7 +544,7 @@ def _batch_rows(prep, runs):
     return rows_out
 
 
-def _table_tail(prep, e, band, direction):
+def _table_tail(prep, e, band, direction, states=None):
     """After the ramp, per run: the table's largest excursion past its
     target (m) and the last free-response cycle outside the band (-1 if
     none, None if not settled within `_MAX_SETTLING` cycles).
@@ -373,7 +552,9 @@ def _table_tail(prep, e, band, direction):
     Followed chunk by chunk until the tail bound shows that no later cycle
     of any run can leave a tenth of the band; sampled as `_free_maxima`
     does, with the blocks that decide the last cycle outside and the
-    largest excursion evaluated cycle by cycle.
+    largest excursion evaluated cycle by cycle. `states`, if given, are
+    the free response's block-start states from `_block_states` (at least
+    the first chunk's).
     """
     lifted, L, stride = prep.table, prep.table.block, prep.stride
     runs = e.shape[0]
@@ -381,10 +562,14 @@ def _table_tail(prep, e, band, direction):
     last_out = np.full(runs, -1)
     settled = np.zeros(runs, dtype=bool)
     x = np.asarray(e, dtype=float)
-    chunk, start = 256, 0
+    chunk, start = _TAIL_CHUNK, 0
     obs = lifted._obs_t[:, 0::stride]          # one row: cycles 0, s, 2s..
+    given = states
     while True:
-        states = _block_states(lifted, x, chunk + 1)
+        if start == 0 and given is not None:
+            states = given[:, :chunk + 1]
+        else:
+            states = _block_states(lifted, x, chunk + 1)
         x = states[:, chunk] * lifted._scale          # the next chunk's start
         states = states[:, :chunk]
         dense = start < prep.dense_blocks * L
@@ -442,19 +627,24 @@ def _block_states(lifted, e, blocks):
     x = np.asarray(e, dtype=float) / lifted._scale
     runs, n = x.shape
     out = np.empty((runs, blocks, n))
-    stack = lifted._block_powers(min(blocks, 512))
+    # [(A^L)^0' (A^L)^1' ... ] side by side: a row of states per product.
+    side = lifted._shared.get("powers_side")
+    if side is None:
+        stack = lifted._block_powers(512)
+        side = stack[:512].transpose(2, 0, 1).reshape(n, 512 * n).copy()
+        lifted._shared["powers_side"] = side
     for first in range(0, blocks, 512):
         count = min(512, blocks - first)
-        out[:, first:first + count] = (stack[:count].reshape(count * n, n)
-                                       @ x.T).reshape(count, n, runs) \
-            .transpose(2, 0, 1)
+        out[:, first:first + count] = (x @ side[:, :count * n]).reshape(
+            runs, count, n)
         if first + count < blocks:
+            stack = lifted._block_powers(512)
             x = x @ (lifted._phi @ stack[count - 1] + lifted._phi_low
                      @ stack[count - 1]).T
     return out
 
 
-def _free_maxima(prep, lifted, e, last, offsets):
+def _free_maxima(prep, lifted, e, last, offsets, states=None):
     """Per run and row, max |y + offset| of the free response from `e` over
     cycles 0 .. last[run, row].
 
@@ -463,12 +653,14 @@ def _free_maxima(prep, lifted, e, last, offsets):
     two samples (above rate / (20 stride)) has decayed below 1e-9, so the
     largest sample lies beside a coarse one within 3 % of the coarse
     maximum; the blocks holding those (and their neighbours) are evaluated
-    cycle by cycle, which makes the maximum exact.
+    cycle by cycle, which makes the maximum exact. `states`: the block-start
+    states from `_block_states`, if already computed.
     """
     L, k = lifted.block, lifted.noutputs
     runs = e.shape[0]
     blocks = int(np.max(last)) // L + 1
-    states = _block_states(lifted, e, blocks)              # (runs, B, n)
+    states = _block_states(lifted, e, blocks) if states is None else \
+        states[:, :blocks]                                 # (runs, B, n)
     dense = min(blocks, prep.dense_blocks)
     best = np.zeros((runs, k))
 

@@ -6,6 +6,8 @@ module reads simulations through their own methods and never imports
 `rampsys.simulation` (which imports it lazily, to plot).
 """
 
+import math
+
 import numpy as np
 
 from .kinematics import peaks, profile
@@ -244,6 +246,9 @@ def plot_residuals(comparison):
                    label=f"3 x rule: {rule:.3g} s")
     ax.set_xscale("log")
     ax.set_yscale("log")
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_formatter(_PowerOfTen())
+        axis.set_minor_formatter(_PowerOfTen(minor=True))
     ax.set_xlim(low / 1.15, high * 1.15)
     ax.set_xlabel("ramp time T (s)")
     ax.set_ylabel(f"{metric.replace('_', ' ')} ({unit})")
@@ -259,6 +264,34 @@ def plot_residuals(comparison):
                            for s, r in recommended.items()
                            if r.ramp_time is not None])
     return fig
+
+
+_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+def _PowerOfTen(minor=False):
+    # Log-axis tick labels as 10ⁿ in plain text (Unicode superscripts):
+    # matplotlib's default writes them in mathtext, whose parser costs more
+    # than the rest of the figure. Minor ticks are labelled ("%g") only
+    # where the axis spans less than a decade and so shows no 10ⁿ.
+    import matplotlib.ticker as ticker
+
+    class PowerOfTen(ticker.Formatter):
+        def __call__(self, x, pos=None):
+            if x <= 0:
+                return ""
+            exponent = math.log10(x)
+            if not minor:
+                return "10" + str(int(round(exponent))).translate(
+                    _SUPERSCRIPT) if abs(exponent - round(exponent)) < 1e-9 \
+                    else ""
+            low, high = sorted(self.axis.get_view_interval())
+            if low <= 0 or math.floor(math.log10(high)) > math.ceil(
+                    math.log10(low)) - 1:
+                return ""
+            return f"{x:g}"
+
+    return PowerOfTen()
 
 
 def _fixed_figure(rows, height, gap=0.2):

@@ -275,9 +275,11 @@ class InRange:
         s: every ramp time tried from it up to 100 s keeps every GS-13
         below its range (so the watchdog never trips); None if even 100 s
         does not.
-    fraction_at_max : float
+    fraction_at_max : float or None
         The worst GS-13's peak over its saturation threshold (by default
-        the ADC's range) at 100 s.
+        the ADC's range) at 100 s; None where the step already stays within
+        range (then every ramp of the table's shapes does, see
+        `shortest_in_range`, and 100 s is not run).
     low_gain : float or None
         The same with the GS-13s at low gain (counts a tenth), s; None if
         even that saturates at 100 s.
@@ -286,18 +288,23 @@ class InRange:
         and their worst peak over range at 100 s.
     evaluations : int
         Simulations run.
+    fraction_at_step : float or None
+        The same peak ratio for a step (ramp time 0): the margin every
+        ramp of the table's shapes has at least.
     """
 
     ramp_time: Optional[float]
-    fraction_at_max: float
+    fraction_at_max: Optional[float]
     low_gain: Optional[float]
     alternatives: dict
     evaluations: int
+    fraction_at_step: Optional[float] = None
 
     def as_dict(self):
         """Plain JSON-ready values."""
         return {"ramp_time": self.ramp_time,
                 "fraction_at_max": self.fraction_at_max,
+                "fraction_at_step": self.fraction_at_step,
                 "low_gain_ramp_time": self.low_gain,
                 "alternatives": dict(self.alternatives)}
 
@@ -394,8 +401,6 @@ def shortest_in_range(chain, step, *, shape=None, at=1.0, start=0.0,
                      for r in rows]
             return [p / readout[1] for p in peaks]
 
-        cache.update(zip((0.0, MAX_RAMP_TIME),
-                         over_threshold([0.0, MAX_RAMP_TIME])))
     else:
         over_threshold = None
 
@@ -418,22 +423,24 @@ def shortest_in_range(chain, step, *, shape=None, at=1.0, start=0.0,
     # step's: a step within range settles the search. Every shape of the
     # table is monotone; a shape of one's own gets the grid.
     if chain.shape in SHAPES and fraction(0.0) < 1:
-        found = low = 0.0
-    else:
-        if over_threshold is not None:        # the grid in one batch
-            rest = [t for t in _GRID if t not in cache]
-            cache.update(zip(rest, over_threshold(rest)))
-        found = _search(fraction, 1.0)
-        # Counts scale exactly with the gain: the low-gain search reuses
-        # the runs.
-        low = _search(fraction, 1.0 / sensors.GAIN_RATIO)
+        return InRange(ramp_time=0.0, fraction_at_max=None, low_gain=0.0,
+                       alternatives={}, evaluations=len(cache),
+                       fraction_at_step=fraction(0.0))
+    if over_threshold is not None:            # the grid in one batch
+        rest = [t for t in _GRID if t not in cache]
+        cache.update(zip(rest, over_threshold(rest)))
+    found = _search(fraction, 1.0)
+    # Counts scale exactly with the gain: the low-gain search reuses the
+    # runs.
+    low = _search(fraction, 1.0 / sensors.GAIN_RATIO)
     alternatives = {}
     if found is None:
         alternatives = _other_blends(chain, step, blends, at=at, start=start,
                                      settle=settle)
     return InRange(ramp_time=found, fraction_at_max=fraction(MAX_RAMP_TIME),
                    low_gain=low, alternatives=alternatives,
-                   evaluations=len(cache) + len(alternatives))
+                   evaluations=len(cache) + len(alternatives),
+                   fraction_at_step=fraction(0.0))
 
 
 def _other_blends(chain, step, blends, *, at, start, settle):

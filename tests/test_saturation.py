@@ -126,6 +126,26 @@ def test_shortest_ramp_time_within_range():
     assert f"at low gain from {found.ramp_time:.3g} s" in none.text()
 
 
+def test_a_step_within_range_settles_the_search():
+    # One channel, a step inside the range: the answer is 0 s, the step's
+    # margin is reported (as a simulation of the step measures it) and
+    # 100 s is not run. Out of range (a step 1000 times larger), the grid
+    # runs and the fraction at 100 s is given.
+    from rampsys.saturation import shortest_in_range
+    c = rampsys.chain("ham-isi:dof=X", "hsts")     # at its blend's 4096 Hz
+    found = shortest_in_range(c, 1e-6, shape="linear", settle=5.0)
+    assert found.ramp_time == 0.0 and found.fraction_at_max is None
+    assert found.evaluations == 1
+    sim = c.simulate(step=1e-6, ramp_time=0.0, at=1.0, duration=6.0)
+    assert found.fraction_at_step == pytest.approx(sim.gs13[0].over_threshold,
+                                                   rel=1e-9)
+    assert 0 < found.fraction_at_step < 1
+    assert found.as_dict()["fraction_at_step"] == found.fraction_at_step
+    far = shortest_in_range(c, 1e-3, shape="linear", settle=5.0)
+    assert far.fraction_at_step > 1 and far.fraction_at_max is not None
+    assert far.fraction_at_max < far.fraction_at_step
+
+
 def test_watchdog_threshold_and_count_are_parameters():
     spec = "ham-isi:dof=X/RY,blend=complementary"
     base = run(spec, [0.0, 1e-4], 0.0)

@@ -1,0 +1,111 @@
+"""The family over ramp times (`rampsys.family`): the ramp's polynomial
+against the front end's samples, the state at the ramp's end from the
+impulse response's moments against stepping in extended precision, and
+the residuals against one simulation per ramp time."""
+
+import numpy as np
+import pytest
+
+import rampsys
+from rampsys import family
+from rampsys.ramp import ramp_signal
+from rampsys.shapes import SHAPES
+
+RATE = 1024
+STEP = 1e-5
+# Ramp times with whole and fractional cycle counts, a ramp of one cycle
+# (a step), short and long.
+TIMES = [0.0, 0.5 / RATE, 1.5 / RATE, 0.37, 2.0, 4.4321, 13.0]
+
+
+@pytest.mark.parametrize("shape", sorted(SHAPES))
+@pytest.mark.parametrize("start", [0.0, 3e-4])
+def test_ramp_polynomial_is_the_front_ends_samples(shape, start):
+    # Q(t_m) = sample - x_f, m cycles before the end, for every cycle of the
+    # ramp as `ramp_signal` (bit for bit the block) computes it.
+    cycles, q = family._ramp_polynomials(shape, STEP, TIMES, RATE, start)
+    final = start + STEP
+    for T, K, coefficients in zip(TIMES, cycles, q):
+        n = int(RATE * T)
+        desired = np.full(n + 3, final)
+        desired[0] = start
+        value, state = ramp_signal(desired, T, RATE, shape=shape)
+        ramp = int(np.flatnonzero(state[1:] == 1.0)[0])
+        assert K == ramp, (shape, T)
+        samples = value[1:1 + ramp] - final
+        t = np.arange(ramp, 0, -1) / RATE          # m = K .. 1 cycles left
+        polynomial = np.polyval(coefficients[::-1], t)
+        np.testing.assert_allclose(polynomial, samples, rtol=0,
+                                   atol=1e-13 * abs(STEP))
+
+
+def _stepped(chain, ramp):
+    # The state's deviation at the ramp's end by one-cycle stepping in
+    # numpy's extended precision, from the rest before the ramp.
+    sys = chain.linear[0]
+    A = np.asarray(sys.A, dtype=np.longdouble)
+    B = np.asarray(sys.B, dtype=np.longdouble)[:, 0]
+    prep = family._prepare(chain)
+    x = (-STEP * prep.unit_rest).astype(np.longdouble)
+    for u in ramp:
+        x = A @ x + B * np.longdouble(u)
+    return x.astype(float)
+
+
+@pytest.mark.parametrize("platform,payload", [
+    ("ham-isi:blend=cps-only", "hsts"), ("ideal", "pendulum"),
+    ("ham-isi:dof=Z,blend=cps-only", "chain")])
+def test_state_at_the_ramp_end_from_the_moments(platform, payload):
+    # Against stepping every cycle of the front end's own samples in
+    # extended precision: each output of the chain at the ramp's end, to
+    # 1e-10 of the largest value it takes there over the ramp times.
+    chain = rampsys.chain(platform, payload, rate=RATE)
+    prep = family._prepare(chain)
+    C = np.asarray(chain.linear[0].C)
+    for shape in ("p5", "p7", "cosine", "linear"):
+        times = [0.37, 4.4321, 13.0]
+        runs = family._Runs(prep, shape, STEP, times, 1.0, 0.0, 1.0)
+        cycles, q = family._ramp_polynomials(shape, STEP, times, RATE, 0.0)
+        found = prep.moments(q.shape[1] - 1).ends(cycles, q, STEP) @ C.T
+        exact = np.array([_stepped(chain, r) for r in runs.ramps]) @ C.T
+        scale = np.max(np.abs(exact), axis=0)
+        assert np.all(np.abs(found - exact) <= 1e-10 * scale), shape
+
+
+@pytest.mark.parametrize("metric", ["residual_swing", "residual_optic_swing"])
+def test_residuals_agree_with_simulations(metric):
+    chain = rampsys.chain("ham-isi:blend=cps-only", "hsts", rate=RATE)
+    settle = 6.0
+    for shape in ("p5", "cosine", "linear", "step"):
+        found = family.residuals(chain, shape, STEP, TIMES, metric,
+                                 settle=settle)
+        for T, value in zip(TIMES, found):
+            sim = chain.with_shape(shape).simulate(
+                step=STEP, ramp_time=T, at=1.0, duration=1.0 + T + settle)
+            assert value == pytest.approx(getattr(sim.metrics, metric),
+                                          rel=1e-9), (shape, T)
+
+
+def test_a_longer_ramp_reuses_and_grows_the_moments():
+    # Asking for a longer ramp after a short one extends the block sums;
+    # the short one's answer does not change.
+    chain = rampsys.chain("ideal", "pendulum", rate=RATE)
+    prep = family._prepare(chain)
+    prep._moments.clear()
+    short = family.residuals(chain, "p5", STEP, [1.0], "residual_swing",
+                             settle=3.0)
+    blocks = prep.moments(5).blocks
+    long = family.residuals(chain, "p5", STEP, [1.0, 90.0],
+                            "residual_swing", settle=3.0)
+    assert prep.moments(5).blocks > blocks
+    assert long[0] == pytest.approx(short[0], rel=1e-12)
+
+
+def test_step_rows_are_shared_between_shapes():
+    chain = rampsys.chain("ideal", "pendulum", rate=RATE)
+    a = family.rows(chain, "p5", STEP, [0.0, 2.0], settle=5.0)
+    b = family.rows(chain, "linear", STEP, [0.0], settle=5.0)
+    assert a[0] == b[0] and a[0] is not b[0]
+    sim = chain.simulate(step=STEP, ramp_time=0.0, at=1.0, duration=6.0)
+    assert a[0]["peak_optic_swing"] == pytest.approx(
+        sim.metrics.peak_optic_swing, rel=1e-9)
