@@ -281,8 +281,7 @@ def one_blas_thread():
     nothing and, on a busy or shared core, costs several times over. Every
     task of `compare` runs under the same limit wherever it runs.
     """
-    from threadpoolctl import threadpool_limits
-    threadpool_limits(1, user_api="blas")
+    _blas().limit(limits=1, user_api="blas")
 
 
 def _settle(chain, settle):
@@ -435,9 +434,20 @@ def _recommend_task(chain, shape, step, limit, metric, at, start, settle,
 def _one_blas(task, *args):
     # A task as run anywhere (here, a pool's process, a dask worker): with
     # one BLAS thread, so that results and timings do not depend on where.
-    from threadpoolctl import threadpool_limits
-    with threadpool_limits(1, user_api="blas"):
+    with _blas().limit(limits=1, user_api="blas"):
         return task(*args)
+
+
+_controller = []
+
+
+def _blas():
+    # One threadpoolctl controller per process: building one scans every
+    # loaded library, which costs more than a small task.
+    if not _controller:
+        from threadpoolctl import ThreadpoolController
+        _controller.append(ThreadpoolController())
+    return _controller[0]
 
 
 def _scale(chain, step):

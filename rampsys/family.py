@@ -129,11 +129,27 @@ class _Prepared:
             name: lifted.observe(C[self.index[name]])
             for name in ("optic", "swing")} if A.size else None
         # Where the free response may be sampled coarsely (see _free_maxima).
-        self.stride = max(1, min(8, self.rate // 512))
-        self.dense_blocks = _dense_blocks(A, self.stride, lifted.block)
+        self.stride, self.dense_blocks = _coarse_sampling(A, self.rate,
+                                                          lifted.block)
 
     def _select(self, lifted, names):
         return lifted.select([self.index[name] for name in names])
+
+    def block_basis(self, degree):
+        """The rows' block products on a polynomial's coefficients, for
+        inputs (i / rate)^l, l = 0 .. degree, i = 0 .. L - 1: block state
+        and coefficients to the block's outputs (the observability rows
+        over the input-to-output Toeplitz ones), and coefficients to the
+        next block's state."""
+        key = ("basis", degree)
+        if key not in self._moments:
+            lifted = self.during
+            i = np.arange(lifted.block) / self.rate
+            W = i[None, :] ** np.arange(degree + 1)[:, None]     # (l, L)
+            self._moments[key] = (
+                np.vstack([lifted._obs_t, W @ lifted._toeplitz_t]),
+                W @ lifted._gamma_t)
+        return self._moments[key]
 
     def moments(self, degree):
         """The `_Moments` of ramp polynomials up to `degree`, built once."""
@@ -231,11 +247,14 @@ def _ramp_cycles(shape, ramp_time, rate):
     return N - 1 if N >= 2 else 0
 
 
-def _ramp_polynomials(shape, step, ramp_times, rate, start):
+def _ramp_polynomials(shape, step, ramp_times, rate, start, *,
+                      centred=False):
     """Per ramp time: the front end's ramp cycles K and the coefficients q
     (runs, d + 1) of Q(t) = sample - x_f at t = m / rate, m cycles before
     the ramp's end (`rampsys.ramp`'s own coefficients c, in centred time
-    tt = (N/2 - m) / rate, shifted to the end)."""
+    tt = (N/2 - m) / rate, shifted to the end). With `centred`, also c
+    itself less x_f (runs, d + 1), better conditioned inside the ramp
+    (|tt| <= T/2), and N per ramp time."""
     form = ramp_form(shape)
     d = max(form.degree, 0)
     final = start + step
@@ -244,6 +263,7 @@ def _ramp_polynomials(shape, step, ramp_times, rate, start):
     binomial = np.where(lag >= 0, np.array(
         [[math.comb(a, b) for b in k] for a in k], dtype=float), 0.0)
     q = np.zeros((len(ramp_times), d + 1))
+    own = np.zeros((len(ramp_times), d + 1))
     cycles = np.zeros(len(ramp_times), dtype=int)
     for i, T in enumerate(ramp_times):
         cycles[i] = _ramp_cycles(form, T, rate)
@@ -254,10 +274,31 @@ def _ramp_polynomials(shape, step, ramp_times, rate, start):
         c = np.array(_coefficients(form, start, final, T, float(N), rate,
                                    None), dtype=float)
         c[0] -= final
+        own[i] = c
         tau = N / (2.0 * rate)
         # Q(t) = P(tau - t): q_j = (-1)^j sum_i C(i, j) c_i tau^(i - j)
         q[i] = (-1.0) ** k * (c @ (binomial * tau ** np.maximum(lag, 0)))
+    if centred:
+        return cycles, q, own, np.where(cycles > 0, cycles + 1, 0)
     return cycles, q
+
+
+def _coarse_sampling(A, rate, block):
+    """(stride, dense blocks) for `_free_maxima`: the stride (a power of two
+    up to 32, sampling at 128 Hz or faster) that makes a 10 s free response
+    cheapest, counting the blocks evaluated cycle by cycle first (until
+    every mode a stride could hide has decayed, `_dense_blocks`)."""
+    best = None
+    window = 10 * rate
+    for stride in (1, 2, 4, 8, 16, 32):
+        if stride > 1 and (rate // stride < 128 or block % stride):
+            break
+        dense = _dense_blocks(A, stride, block)
+        cost = min(dense * block, window) + max(
+            0, window - dense * block) / stride
+        if best is None or cost < best[0]:
+            best = (cost, stride, dense)
+    return best[1], best[2]
 
 
 def _dense_blocks(A, stride, block):
@@ -291,36 +332,44 @@ def _prepare(chain):
 
 
 class _Runs:
-    """The ramps of one batch: inputs, windows, states at their ends."""
+    """The ramps of one batch: cycles, polynomials, windows."""
 
     def __init__(self, prep, shape, step, ramp_times, at, start, settle):
         rate = prep.rate
         self.final = start + step
-        self.step = step
-        k0 = int(round(at * rate))
-        self.k0 = k0
-        ramps, self.end, self.last = [], [], []
-        for T in ramp_times:
-            # The front end's own ramp, from the cycle the bias changes
-            # (value[1:]) to the first cycle holding the final value.
-            n = int(rate * T) if T > 0 else 0
-            desired = np.full(n + 2, self.final)
-            desired[0] = start
-            value, state = ramp_signal(desired, T, rate, shape=shape)
-            ramp_cycles = int(np.flatnonzero(state[1:] == 1.0)[0])
-            ramps.append(value[1:1 + ramp_cycles] - self.final)
-            self.end.append(k0 + ramp_cycles)
-            # The run's last cycle, as `simulate` lays out at + T + settle.
-            self.last.append(int(round((at + T + settle) * rate)))
-        self.end = np.array(self.end)
-        self.last = np.array(self.last)
-        self.ramps = ramps
+        self.step, self.start, self.shape = step, start, shape
+        self.times = [float(T) for T in ramp_times]
+        self.rate = rate
+        self.k0 = k0 = int(round(at * rate))
+        # The front end's ramp cycles (from the cycle the bias changes to
+        # the last before the final value holds) and its polynomial.
+        self.cycles, self.q, self.centred, self.totals = _ramp_polynomials(
+            shape, step, self.times, rate, start, centred=True)
+        self.end = k0 + self.cycles
+        # The run's last cycle, as `simulate` lays out at + T + settle.
+        self.last = np.array([int(round((at + T + settle) * rate))
+                              for T in self.times])
         self.rest_deviation = -step     # input before the ramp, from final
+        self._ramps = None
+
+    @property
+    def ramps(self):
+        """The front end's own samples during each ramp, from the final
+        value (`rampsys.ramp_signal`, bit for bit the block)."""
+        if self._ramps is None:
+            self._ramps = []
+            for T, K in zip(self.times, self.cycles):
+                desired = np.full(K + 3, self.final)
+                desired[0] = self.start
+                value, _ = ramp_signal(desired, T, self.rate,
+                                       shape=self.shape)
+                self._ramps.append(value[1:1 + K] - self.final)
+        return self._ramps
 
     def deviations(self):
         """Inputs (runs, 1, cycles) from the final bias, padded in front."""
-        longest = max((r.size for r in self.ramps), default=0)
-        u = np.full((len(self.ramps), 1, longest), self.rest_deviation)
+        longest = int(self.cycles.max(initial=0))
+        u = np.full((len(self.times), 1, longest), self.rest_deviation)
         for i, r in enumerate(self.ramps):
             if r.size:
                 u[i, 0, longest - r.size:] = r
@@ -342,11 +391,133 @@ def _batches(ramp_times, settle_cycles, rate, samples=_BATCH_SAMPLES):
         yield batch
 
 
-def _states_at_end(prep, runs, lifted, outputs):
-    u, longest = runs.deviations()
-    x0 = np.tile(runs.rest_deviation * prep.unit_rest, (u.shape[0], 1))
-    y, e = lifted.run(u, x0, outputs=outputs)
-    return y, e, longest
+def _ramp_outputs(prep, runs):
+    """The rows' outputs during the ramp, as `rampsys.fast.Lifted.run`
+    gives them for the ramps' samples padded in front to the longest
+    (`_Runs.deviations`): (y (runs, outputs, longest), the states at the
+    ramps' end (runs, n), longest), with the ramp's polynomial in each
+    block instead of its samples.
+
+    The block recursion of `rampsys.fast.Lifted.run`, each run padded in
+    front to the batch's longest ramp, so that every run's ramp ends at the
+    same cycle and block b starts s_b = (longest - b L) / rate before it.
+    Inside the ramp, a block's inputs are Q(s_b - i / rate) = sum_l a_l(b)
+    (i / rate)^l (the ramp's polynomial from its end, re-expanded about
+    the block's start), so the block's input-to-output and input-to-state
+    products, L x L p and L x n, reduce to (d + 1) x L p and (d + 1) x n
+    ones on the expansion's coefficients; the blocks where padding meets
+    the ramp, and the last partial one, take their inputs sample by sample
+    as block stepping does. The inputs are the exact polynomial rather than
+    its samples rounded as the front end rounds them: a difference of
+    rounding, about 1e-16 of the bias.
+    """
+    lifted = prep.during
+    L, p, n = lifted.block, lifted.noutputs, lifted.nstates
+    runs_n = len(runs.times)
+    longest = int(runs.cycles.max(initial=0))
+    d = runs.q.shape[1] - 1
+    blocks, partial = divmod(longest, L)
+    total = blocks + (partial > 0)
+    outputs_poly, gamma_poly = prep.block_basis(d)
+    # The expansion about each block's start, per run, from the front
+    # end's centred polynomial (its terms stay below twice the step):
+    # P(tt_b + tau) - x_f = sum_l a_l tau^l, a (runs, blocks, l), with
+    # tt_b = (b L - pad + 1 - N/2) / rate at block b's first cycle.
+    pad = longest - runs.cycles
+    ttb = (np.arange(total)[None, :] * L - pad[:, None] + 1
+           - 0.5 * runs.totals[:, None]) / prep.rate          # (runs, b)
+    powers = np.ones((runs_n, total, d + 1))                  # tt_b^m
+    for m in range(1, d + 1):
+        powers[:, :, m] = powers[:, :, m - 1] * ttb
+    # a_l = sum_m C(m + l, l) c_(m + l) tt_b^m
+    weights = np.zeros((runs_n, d + 1, d + 1))                # (r, m, l)
+    for l in range(d + 1):
+        for m in range(d + 1 - l):
+            weights[:, m, l] = math.comb(m + l, l) * runs.centred[:, m + l]
+    a = powers @ weights                                      # (r, b, l)
+    first_ramp_block = -(-pad // L)                 # whole blocks of ramp
+    padding = np.zeros(d + 1)
+    padding[0] = runs.rest_deviation
+    in_ramp = np.arange(total)[None, :] >= first_ramp_block[:, None]
+    a = np.where(in_ramp[:, :, None], a, padding)
+    # Blocks taken sample by sample: where padding meets the ramp, and the
+    # last (partial) block.
+    explicit = {}
+    for r in range(runs_n):
+        b = pad[r] // L
+        if pad[r] % L and b < total:
+            explicit[r, b] = None
+        if partial:
+            explicit[r, blocks] = None
+    for r, b in explicit:
+        cycles = np.arange(b * L, b * L + L)
+        tt = (cycles - pad[r] + 1 - 0.5 * runs.totals[r]) / prep.rate
+        u = np.where(cycles < pad[r], runs.rest_deviation,
+                     np.polyval(runs.centred[r][::-1], tt))
+        if b == blocks:                             # past the end: unused
+            u[partial:] = 0.0
+        explicit[r, b] = u
+        a[r, b] = 0.0
+    drive = a[:, :blocks] @ gamma_poly              # (runs, blocks, n)
+    for (r, b), u in explicit.items():
+        if b < blocks:
+            drive[r, b] = u @ lifted._gamma_t
+    x0 = np.tile(runs.rest_deviation * prep.unit_rest / lifted._scale,
+                 (runs_n, 1))
+    states = np.empty((runs_n, total, n))
+    states[:, :blocks], x = _block_recursion(lifted, x0, drive)
+    if partial:
+        states[:, blocks] = x
+        tail = np.zeros((runs_n, L))
+        for r in range(runs_n):
+            tail[r, L - partial:] = explicit[r, blocks][:partial]
+        x = x @ lifted._powers[partial].T + tail @ lifted._gamma_t
+    # Outputs: the states' free response over each block and the inputs'
+    # part, in one product.
+    y = np.concatenate([states, a], axis=2) @ outputs_poly
+    for (r, b), u in explicit.items():
+        y[r, b] += u @ lifted._toeplitz_t
+    y = y.reshape(runs_n, total, L, p).transpose(0, 3, 1, 2).reshape(
+        runs_n, p, total * L)[:, :, :longest]
+    return y, x * lifted._scale, longest
+
+
+#: Blocks the rows' recursion steps at once (`_block_recursion`).
+_STRIDE_BLOCKS = 4
+
+
+def _block_recursion(lifted, x0, drive):
+    """States (balanced) at the starts of blocks 0 .. B - 1, and after the
+    last, of x_(b+1) = A^L x_b + drive_b: as `Lifted.run` steps it, but
+    `_STRIDE_BLOCKS` blocks per Python step (A^(S L) and the stride's drive
+    as sums of two doubles, so neither's rounding accumulates), the blocks
+    between filled in afterwards, all strides at once."""
+    S = _STRIDE_BLOCKS
+    runs, blocks, n = drive.shape
+    phi_t, low_t = lifted._phi.T, lifted._phi_low.T
+    high_t, lo_t = _power_of_blocks(lifted, S)
+    strides = blocks // S
+    # The stride's drive: sum_j A^(L (S - 1 - j)) drive_(b + j).
+    strided = drive[:, :strides * S].reshape(runs, strides, S, n)
+    carried = strided[:, :, 0]
+    for j in range(1, S):
+        carried = carried @ phi_t + (carried @ low_t + strided[:, :, j])
+    states = np.empty((runs, blocks, n))
+    x = np.asarray(x0, dtype=float)
+    for m in range(strides):
+        states[:, m * S] = x
+        x = x @ high_t + (x @ lo_t + carried[:, m])
+    # The blocks inside each stride, from its first.
+    if strides:
+        within = states[:, :strides * S].reshape(runs, strides, S, n)
+        for j in range(1, S):
+            before = within[:, :, j - 1]
+            within[:, :, j] = before @ phi_t + (before @ low_t
+                                                + strided[:, :, j - 1])
+    for b in range(strides * S, blocks):
+        states[:, b] = x
+        x = x @ phi_t + (x @ low_t + drive[:, b])
+    return states, x
 
 
 def residuals(chain, shape, step, ramp_times, metric, *, at=1.0, start=0.0,
@@ -466,7 +637,7 @@ def _batch_rows(prep, runs):
     rate, dc, final, start = prep.rate, prep.dc, runs.final, \
         runs.final - runs.step
     idx = prep.index
-    y, e, longest = _states_at_end(prep, runs, prep.during, outputs=True)
+    y, e, longest = _ramp_outputs(prep, runs)
     # Absolute outputs: deviations plus the final rest values.
     final_of = {name: dc[idx[name]] * final for name in idx}
     rest_of = {name: dc[idx[name]] * start for name in idx}
@@ -479,42 +650,40 @@ def _batch_rows(prep, runs):
     # that all are maxima of a free response), and the table's tail.
     offsets = np.array([0.0, final_of["swing"], final_of["inertial"], 0.0,
                         0.0])
-    # The free response's states at its block starts, once for both the
-    # window's maxima and (its first chunk) the table's tail.
-    states = None if prep.after_rows is None else _block_states(
-        prep.table, e, max(int(np.max(windows)) // prep.table.block + 1,
-                           _TAIL_CHUNK + 1))
     after = np.abs(np.broadcast_to(offsets, (e.shape[0], 5))) \
         if prep.after_rows is None else _free_maxima(
             prep, prep.after_rows, e, np.stack(
                 [windows, windows, windows, windows - 1, windows - 2],
-                axis=1), offsets, states=states)
+                axis=1), offsets)
     first_table = e @ prep.table_start.T + target     # cycles end, end + 1
-    tail_overshoot, tail_last = _table_tail(prep, e, band, direction,
-                                            states=states)
+    tail_overshoot, tail_last = _table_tail(prep, e, band, direction)
     # During the ramp, all runs at once: each run is padded in front with
     # rest cycles (`_Runs.deviations`), where the outputs hold their rest
     # values, which every maximum below includes anyway (the table's rest
-    # is outside its band and short of its target).
-    during = y + np.array([final_of[name] for name in prep.ramp_outputs]
-                          )[None, :, None]
-    # The table from the cycle before the ramp to the ramp's end + 1.
-    table = np.concatenate([np.full((e.shape[0], 1), rest_of["table"]),
-                            during[:, 0], first_table], axis=1)
-    velocity = np.max(np.abs(np.diff(table, axis=1)), axis=1) * rate
-    acceleration = np.max(np.abs(np.diff(table, 2, axis=1)), axis=1) \
+    # is outside its band and short of its target). The table as its
+    # distance from the target, from the cycle before the ramp to the
+    # ramp's end + 1 (y is each output less its final value).
+    table = np.concatenate([np.full((e.shape[0], 1), rest_of["table"]
+                                    - target), y[:, 0],
+                            first_table - target], axis=1)
+    step_table = np.diff(table, axis=1)
+    acceleration = np.max(np.abs(np.diff(step_table, axis=1)), axis=1) \
         * rate ** 2
-    past = table[:, :longest + 1] - target
-    past_ramp = np.max(past * direction, axis=1)
+    velocity = np.max(np.abs(step_table, out=step_table), axis=1) * rate
+    past = table[:, :longest + 1]
+    past_ramp = np.max(past, axis=1) if direction > 0 else \
+        -np.min(past, axis=1)
     outside = np.abs(past) > band
-    pad = longest - np.array([r.size for r in runs.ramps])
+    pad = longest - runs.cycles
     last_inside_ramp = np.where(outside.any(axis=1), np.maximum(
         longest - np.argmax(outside[:, ::-1], axis=1) - pad, 0), 0)
-    swing_during = np.max(np.abs(during[:, 1]), axis=1, initial=0.0)
-    inertial_during = np.max(np.abs(during[:, 2]), axis=1, initial=0.0)
+    swing_during = np.max(np.abs(y[:, 1] + final_of["swing"]), axis=1,
+                          initial=0.0)
+    inertial_during = np.max(np.abs(y[:, 2] + final_of["inertial"]),
+                             axis=1, initial=0.0)
     rows_out = []
     for i in range(e.shape[0]):
-        ramp = runs.ramps[i].size
+        ramp = int(runs.cycles[i])
         overshoot, last_out = float(tail_overshoot[i]), tail_last[i]
         overshoot = max(overshoot, float(past_ramp[i]), 0.0)
         if last_out is None:
@@ -544,53 +713,52 @@ def _batch_rows(prep, runs):
     return rows_out
 
 
-def _table_tail(prep, e, band, direction, states=None):
+def _table_tail(prep, e, band, direction):
     """After the ramp, per run: the table's largest excursion past its
     target (m) and the last free-response cycle outside the band (-1 if
     none, None if not settled within `_MAX_SETTLING` cycles).
 
     Followed chunk by chunk until the tail bound shows that no later cycle
     of any run can leave a tenth of the band; sampled as `_free_maxima`
-    does, with the blocks that decide the last cycle outside and the
-    largest excursion evaluated cycle by cycle. `states`, if given, are
-    the free response's block-start states from `_block_states` (at least
-    the first chunk's).
+    does (every cycle for the first `prep.dense_blocks` blocks, then every
+    `prep.stride`-th, `_coarse_free`), with the blocks that decide the last
+    cycle outside and the largest excursion evaluated cycle by cycle.
     """
     lifted, L, stride = prep.table, prep.table.block, prep.stride
     runs = e.shape[0]
     overshoot = np.zeros(runs)
     last_out = np.full(runs, -1)
     settled = np.zeros(runs, dtype=bool)
-    x = np.asarray(e, dtype=float)
-    chunk, start = _TAIL_CHUNK, 0
-    obs = lifted._obs_t[:, 0::stride]          # one row: cycles 0, s, 2s..
-    given = states
+    x = np.asarray(e, dtype=float) / lifted._scale          # balanced
+    chunk, first = _TAIL_CHUNK, 0                           # in blocks
+    dense = min(prep.dense_blocks, _MAX_SETTLING // L + 1)
+    per = L // stride
     while True:
-        if start == 0 and given is not None:
-            states = given[:, :chunk + 1]
-        else:
-            states = _block_states(lifted, x, chunk + 1)
-        x = states[:, chunk] * lifted._scale          # the next chunk's start
-        states = states[:, :chunk]
-        dense = start < prep.dense_blocks * L
-        if dense:
-            dev = (states @ lifted._obs_t).reshape(runs, chunk * L)
-            step = 1
-        else:
-            dev = (states @ obs).reshape(runs, chunk * (L // stride))
-            step = stride
-        cycles = start + np.arange(dev.shape[1]) * step
-        refine = np.zeros((runs, chunk), dtype=bool)
-        signed = dev * direction
-        overshoot = np.maximum(overshoot, signed.max(axis=1))
-        out = np.abs(dev) > band
-        real = np.where(out.any(axis=1), dev.shape[1] - 1
-                        - np.argmax(out[:, ::-1], axis=1), -1)
-        if dense:
+        if first < dense:
+            # Every cycle, up to the dense blocks' end.
+            count = min(chunk, dense - first)
+            states = _block_states(lifted, x * lifted._scale, count + 1)
+            x = states[:, count]
+            dev = (states[:, :count] @ lifted._obs_t).reshape(runs,
+                                                              count * L)
+            cycles = first * L + np.arange(count * L)
+            overshoot = np.maximum(overshoot, (dev * direction).max(axis=1))
+            out = np.abs(dev) > band
+            real = np.where(out.any(axis=1), dev.shape[1] - 1
+                            - np.argmax(out[:, ::-1], axis=1), -1)
             last_out = np.where(real >= 0, cycles[np.maximum(real, 0)],
                                 last_out)
         else:
-            per = L // stride
+            count = chunk
+            coarse, supers, x = _coarse_free(lifted, x, count, stride)
+            dev = coarse.reshape(runs, count * per)
+            cycles = first * L + np.arange(dev.shape[1]) * stride
+            refine = np.zeros((runs, count), dtype=bool)
+            signed = dev * direction
+            overshoot = np.maximum(overshoot, signed.max(axis=1))
+            out = np.abs(dev) > band
+            real = np.where(out.any(axis=1), dev.shape[1] - 1
+                            - np.argmax(out[:, ::-1], axis=1), -1)
             near = np.abs(dev) > 0.97 * band
             near_last = np.where(near.any(axis=1), dev.shape[1] - 1
                                  - np.argmax(near[:, ::-1], axis=1), -1)
@@ -598,28 +766,99 @@ def _table_tail(prep, e, band, direction, states=None):
                 if near_last[r] < 0:
                     continue
                 lo = max(real[r], 0) // per
-                hi = min(chunk - 1, near_last[r] // per + 1)
+                hi = min(count - 1, near_last[r] // per + 1)
                 refine[r, max(lo - 1, 0):hi + 1] = True
                 if real[r] >= 0:
                     last_out[r] = cycles[real[r]]
-            top = signed.reshape(runs, chunk, per).max(axis=2)
+            top = signed.reshape(runs, count, per).max(axis=2)
             refine |= top >= 0.97 * overshoot[:, None]
             refine[:, 1:] |= refine[:, :-1]
             run_index, block_index = np.nonzero(refine)
             if run_index.size:
-                values = states[run_index, block_index] @ lifted._obs_t
-                exact = start + block_index[:, None] * L + np.arange(L)
+                values = _states_at(lifted, supers, run_index,
+                                    block_index) @ lifted._obs_t
+                exact = (first + block_index)[:, None] * L + np.arange(L)
                 np.maximum.at(overshoot, run_index,
                               (values * direction).max(axis=1))
                 outside = np.abs(values) > band
                 hit = np.where(outside, exact, -1).max(axis=1)
                 np.maximum.at(last_out, run_index, hit)
-        settled |= lifted.tail_bound(x)[:, 0] <= 0.1 * band
-        start += chunk * L
-        if settled.all() or start > _MAX_SETTLING:
+        settled |= lifted.tail_bound(x * lifted._scale)[:, 0] <= 0.1 * band
+        first += count
+        if settled.all() or first * L > _MAX_SETTLING:
             break
     return overshoot, [int(k) if ok else None
                        for k, ok in zip(last_out, settled)]
+
+
+#: Blocks per superblock of the coarse free response (`_coarse_free`).
+_SUPER = 8
+
+
+def _coarse_free(lifted, x, blocks, stride):
+    """The free response from balanced states `x` (runs, n), every
+    `stride`-th cycle of `blocks` blocks: (samples (runs, blocks, L /
+    stride, outputs), the superblock states (runs, ceil(blocks / S), n)
+    for `_states_at`, and the balanced state after ceil(blocks / S) S
+    blocks).
+
+    The state is carried superblock by superblock (S = `_SUPER` blocks,
+    A^(S L) as the sum of two doubles, so that its rounding does not
+    accumulate), and each superblock's samples are one product with the
+    observability rows of its S blocks: n^2 per S blocks instead of per
+    block, which is what the free response cost when each block's state
+    was formed.
+    """
+    S, L, n, k = _SUPER, lifted.block, lifted.nstates, lifted.noutputs
+    # Cached with the rows it was formed from (`Lifted.select` and
+    # `observe` copy an object's attributes, but not its rows).
+    cache = lifted.__dict__.setdefault("_coarse", {})
+    if stride not in cache or cache[stride][0] is not lifted._obs_t:
+        stack = lifted._block_powers(S)
+        cols = [i * k + r for i in range(0, L, stride) for r in range(k)]
+        rows = lifted._obs_t[:, cols]
+        cache[stride] = (lifted._obs_t, np.concatenate(
+            [stack[j].T @ rows for j in range(S)], axis=1))
+    samples = cache[stride][1]
+    high_t, low_t = _power_of_blocks(lifted, S)
+    runs = x.shape[0]
+    supers = -(-blocks // S)
+    states = np.empty((runs, supers, n))
+    for m in range(supers):
+        states[:, m] = x
+        x = x @ high_t + x @ low_t
+    values = (states @ samples).reshape(runs, supers * S, L // stride, k)
+    return values[:, :blocks], states, x
+
+
+def _power_of_blocks(lifted, count):
+    """A^(count L) as two doubles, transposed (high, low), from A^L's two
+    in extended precision: a step of `count` blocks whose rounding does not
+    accumulate. Shared by every output selection of the same system."""
+    key = ("block_power", count)
+    powers = lifted._shared.get(key)
+    if powers is None:
+        exact = np.eye(lifted.nstates, dtype=np.longdouble)
+        one = lifted._phi.astype(np.longdouble) + lifted._phi_low
+        for _ in range(count):
+            exact = one @ exact
+        high = exact.astype(float)
+        powers = lifted._shared[key] = (
+            high.T.copy(), (exact - high).astype(float).T.copy())
+    return powers
+
+
+def _states_at(lifted, supers, run_index, block_index):
+    """Balanced states of the given (run, block) pairs, from the
+    superblock states of `_coarse_free`."""
+    stack = lifted._block_powers(_SUPER)
+    within = block_index % _SUPER
+    starts = supers[run_index, block_index // _SUPER]
+    out = np.empty_like(starts)
+    for j in np.unique(within):
+        pick = within == j
+        out[pick] = starts[pick] @ stack[j].T
+    return out
 
 
 def _block_states(lifted, e, blocks):
@@ -644,24 +883,23 @@ def _block_states(lifted, e, blocks):
     return out
 
 
-def _free_maxima(prep, lifted, e, last, offsets, states=None):
+def _free_maxima(prep, lifted, e, last, offsets):
     """Per run and row, max |y + offset| of the free response from `e` over
     cycles 0 .. last[run, row].
 
-    Cycles are evaluated one by one for the first `prep.dense` cycles, then
-    every `prep.stride`-th: by then every mode fast enough to move between
-    two samples (above rate / (20 stride)) has decayed below 1e-9, so the
-    largest sample lies beside a coarse one within 3 % of the coarse
-    maximum; the blocks holding those (and their neighbours) are evaluated
-    cycle by cycle, which makes the maximum exact. `states`: the block-start
-    states from `_block_states`, if already computed.
+    Cycles are evaluated one by one for the first `prep.dense_blocks`
+    blocks, then every `prep.stride`-th (`_coarse_free`): by then every
+    mode fast enough to move between two samples (above rate / (20
+    stride)) has decayed below 1e-9, so the largest sample lies beside a
+    coarse one within 3 % of the coarse maximum; the blocks holding those
+    (and their neighbours) are evaluated cycle by cycle, which makes the
+    maximum exact.
     """
     L, k = lifted.block, lifted.noutputs
     runs = e.shape[0]
     blocks = int(np.max(last)) // L + 1
-    states = _block_states(lifted, e, blocks) if states is None else \
-        states[:, :blocks]                                 # (runs, B, n)
     dense = min(blocks, prep.dense_blocks)
+    states = _block_states(lifted, e, dense + 1)           # (runs, D+1, n)
     best = np.zeros((runs, k))
 
     def full(values_at, block_index):
@@ -677,10 +915,8 @@ def _free_maxima(prep, lifted, e, last, offsets, states=None):
     if dense == blocks:
         return best
     stride = prep.stride
-    coarse_cols = [i * k + r for i in range(0, L, stride) for r in range(k)]
-    tail = states[:, dense:]
-    coarse = (tail @ lifted._obs_t[:, coarse_cols]).reshape(
-        runs, blocks - dense, L // stride, k)
+    coarse, supers, _ = _coarse_free(lifted, states[:, dense], blocks - dense,
+                                     stride)
     cycles = (dense + np.arange(blocks - dense))[:, None] * L + \
         np.arange(0, L, stride)
     inside = cycles[None, :, :, None] <= last[:, None, None, :]
@@ -694,8 +930,8 @@ def _free_maxima(prep, lifted, e, last, offsets, states=None):
     near[:, :-1] |= near[:, 1:]
     run_index, block_index = np.nonzero(near)
     if run_index.size:
-        values = (tail[run_index, block_index] @ lifted._obs_t).reshape(
-            -1, L, k)
+        values = (_states_at(lifted, supers, run_index, block_index)
+                  @ lifted._obs_t).reshape(-1, L, k)
         cycles = (dense + block_index)[:, None] * L + np.arange(L)
         inside = cycles[:, :, None] <= last[run_index][:, None, :]
         size = np.where(inside, np.abs(values + offsets), 0.0).max(axis=1)

@@ -109,3 +109,29 @@ def test_step_rows_are_shared_between_shapes():
     sim = chain.simulate(step=STEP, ramp_time=0.0, at=1.0, duration=6.0)
     assert a[0]["peak_optic_swing"] == pytest.approx(
         sim.metrics.peak_optic_swing, rel=1e-9)
+
+
+@pytest.mark.parametrize("platform,rate", [("ham-isi", 4096),
+                                           ("ham-isi:blend=cps-only", 1024)])
+def test_outputs_during_the_ramp_from_its_polynomial(platform, rate):
+    # The rows' pass (the ramp's polynomial re-expanded in each block)
+    # against block stepping the front end's own samples: the same
+    # recursion fed the same ramp to its rounding. Tolerances: the GS-13
+    # reading is a velocity, so the samples' rounding (about 1e-21 m each)
+    # shows at about 1e-10 of its peak; table and swing to 1e-11.
+    chain = rampsys.chain(platform, "hsts", rate=rate)
+    prep = family._prepare(chain)
+    for shape in ("p5", "cosine", "linear"):
+        times = [0.0, 1.0 / rate, 0.3, 2.5, 6.1]
+        runs = family._Runs(prep, shape, STEP, times, 1.0, 0.0, 5.0)
+        y, e, longest = family._ramp_outputs(prep, runs)
+        u, cycles = runs.deviations()
+        x0 = np.tile(-STEP * prep.unit_rest, (len(times), 1))
+        y_ref, e_ref = prep.during.run(u, x0)
+        assert longest == cycles and y.shape == y_ref.shape
+        peak = np.max(np.abs(y_ref), axis=(0, 2))
+        error = np.max(np.abs(y - y_ref), axis=(0, 2)) / peak
+        assert error[0] < 1e-11 and error[1] < 1e-11, (shape, error)
+        assert error[2] < 1e-9, (shape, error)
+        np.testing.assert_allclose(e, e_ref, rtol=0,
+                                   atol=1e-11 * np.max(np.abs(e_ref)))
