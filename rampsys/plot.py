@@ -252,7 +252,8 @@ def plot_residuals(comparison):
     ax.set_xlim(low / 1.15, high * 1.15)
     ax.set_xlabel("ramp time T (s)")
     ax.set_ylabel(f"{metric.replace('_', ' ')} ({unit})")
-    ax.grid(True, which="both", alpha=0.3)
+    ax.grid(True, which="major", alpha=0.3)
+    _minor_grid(ax)
     ax.legend(fontsize="x-small", ncol=2, loc="lower left")
     mode = (f", lowest mode {chain.lowest_mode:.4g} Hz"
             if chain.lowest_mode else "")
@@ -292,6 +293,31 @@ def _PowerOfTen(minor=False):
             return f"{x:g}"
 
     return PowerOfTen()
+
+
+def _minor_grid(ax):
+    # The minor grid of log axes, as one line collection per axis where it
+    # spans a decade or more (and so labels no minor tick): matplotlib
+    # builds a tick object per minor line, which on five decades costs a
+    # third of the figure. Below a decade, minor ticks and their labels stay.
+    import matplotlib as mpl
+    import matplotlib.ticker as ticker
+    style = dict(colors=mpl.rcParams["grid.color"],
+                 lw=mpl.rcParams["grid.linewidth"], alpha=0.3)
+    for axis, limits, lines, transform in (
+            (ax.xaxis, ax.get_xlim(), ax.vlines, ax.get_xaxis_transform()),
+            (ax.yaxis, ax.get_ylim(), ax.hlines, ax.get_yaxis_transform())):
+        low, high = sorted(limits)
+        if low <= 0 or math.log10(high / low) < 1:
+            axis.grid(True, which="minor", alpha=0.3)
+            continue
+        axis.set_minor_locator(ticker.NullLocator())
+        at = [m * 10.0 ** e
+              for e in range(math.floor(math.log10(low)),
+                             math.ceil(math.log10(high)) + 1)
+              for m in range(2, 10)]
+        lines([v for v in at if low < v < high], 0, 1, transform=transform,
+              **style)
 
 
 def _fixed_figure(rows, height, gap=0.2):
@@ -385,19 +411,20 @@ def plot_swings(comparison, ramp_times=None, *, shape=None):
                 chain.linear[0].output_labels.index("optic")] * (
                     comparison._start + comparison.step)
         value = np.max(np.abs(signal[t >= end - 0.5 / chain.rate]))
-        ax.plot(t, signal, color=color, lw=0.9,
-                label=f"T = {ramp_time:.3g} s: {metric.replace('_', ' ')} "
-                      f"{value:.3g} {unit}")
+        ax.plot(t, signal, color=color, lw=0.9)
         ax.axvspan(comparison._at, end, color="0.5", alpha=0.12)
+        title = (f"T = {ramp_time:.3g} s: {metric.replace('_', ' ')} "
+                 f"{value:.3g} {unit}")
         if r is not None:
             ax.fill_between([end, t[-1]], -r.limit, r.limit, color="k",
-                            alpha=0.08, lw=0, label=f"limit ±{r.limit:.3g} "
-                                                    f"{unit}")
+                            alpha=0.08, lw=0)
+            title += f"    limit ±{r.limit:.3g} {unit}: the band after the ramp"
+        # A title, not a legend: the same words above the panel, at a
+        # fraction of a legend's drawing time.
+        ax.set_title(title, loc="right", fontsize="small", pad=3)
         ax.set_ylabel(("optic − table" if about_table else "optic − final")
                       + f"\n({unit})")
         ax.grid(True, alpha=0.3)
-        ax.legend(loc="lower right", bbox_to_anchor=(1.0, 1.0),
-                  fontsize="small", frameon=False, borderaxespad=0.1, ncol=2)
     axes[-1].set_xlabel("time (s)   shaded: the ramp")
     fig.suptitle(f"{shape} ramps of {comparison.step:.3g} {unit}: "
                  f"{chain.platform_spec[channel]} → {chain.payload_spec[channel]}",
