@@ -290,10 +290,11 @@ def _coarse_sampling(A, rate, block):
     every mode a stride could hide has decayed, `_dense_blocks`)."""
     best = None
     window = 10 * rate
+    poles = np.linalg.eigvals(A) if A.size else np.zeros(0)
     for stride in (1, 2, 4, 8, 16, 32):
         if stride > 1 and (rate // stride < 128 or block % stride):
             break
-        dense = _dense_blocks(A, stride, block)
+        dense = _dense_blocks(poles, stride, block)
         cost = min(dense * block, window) + max(
             0, window - dense * block) / stride
         if best is None or cost < best[0]:
@@ -301,12 +302,12 @@ def _coarse_sampling(A, rate, block):
     return best[1], best[2]
 
 
-def _dense_blocks(A, stride, block):
-    # Blocks after which every mode above rate / (20 stride), which a
-    # stride-long gap could hide, has decayed below 1e-9 of itself.
-    if stride == 1 or not A.size:
+def _dense_blocks(poles, stride, block):
+    # Blocks after which every mode (`poles`, of A) above rate / (20
+    # stride), which a stride-long gap could hide, has decayed below 1e-9 of
+    # itself.
+    if stride == 1 or not poles.size:
         return 2 ** 40                  # every cycle, one by one
-    poles = np.linalg.eigvals(A)
     fast = np.abs(np.angle(poles)) > 2 * np.pi / (20 * stride)
     if not fast.any():
         return 1
@@ -866,18 +867,20 @@ def _block_states(lifted, e, blocks):
     x = np.asarray(e, dtype=float) / lifted._scale
     runs, n = x.shape
     out = np.empty((runs, blocks, n))
-    # [(A^L)^0' (A^L)^1' ... ] side by side: a row of states per product.
+    # [(A^L)^0' (A^L)^1' ... ] side by side: a row of states per product,
+    # for up to 512 blocks (formed as far as asked for).
+    width = min(512, blocks)
     side = lifted._shared.get("powers_side")
-    if side is None:
-        stack = lifted._block_powers(512)
-        side = stack[:512].transpose(2, 0, 1).reshape(n, 512 * n).copy()
+    if side is None or side.shape[1] < width * n:
+        stack = lifted._block_powers(width)
+        side = stack[:width].transpose(2, 0, 1).reshape(n, width * n).copy()
         lifted._shared["powers_side"] = side
-    for first in range(0, blocks, 512):
-        count = min(512, blocks - first)
+    for first in range(0, blocks, width):
+        count = min(width, blocks - first)
         out[:, first:first + count] = (x @ side[:, :count * n]).reshape(
             runs, count, n)
         if first + count < blocks:
-            stack = lifted._block_powers(512)
+            stack = lifted._block_powers(count)
             x = x @ (lifted._phi @ stack[count - 1] + lifted._phi_low
                      @ stack[count - 1]).T
     return out
