@@ -32,18 +32,29 @@ ramp's end and then one vectorised pass of free responses:
    1e-10 of each output on the test chains; on the default chain the
    swing at a 47 s ramp's end is 1.6e-9 from it where block stepping is
    1.3e-7. For the rows (`rows`), whose peaks during the ramp need the
-   response itself, it comes from block stepping (`rampsys.fast.Lifted.run`,
-   the lifted recursion that `simulate`'s fast path uses) of the front
-   end's own samples (`rampsys.ramp_signal`), the ramps stacked as rows of
-   one matrix, each padded in front with rest cycles to a common length
-   (at rest the padding changes nothing), outputs kept. (The same moments
-   could give those outputs at (d + 1)^2 products a cycle, but their
-   expansion loses two digits against stepping on the GS-13 reading and the
-   table's second difference, so they are not used there.)
-2. **the free response** of all those states at once, a matrix of initial
-   states propagated block by block (`_block_states`), reduced on the fly
+   response itself, it comes from the block recursion of
+   `rampsys.fast.Lifted.run` (the lifted recursion of `simulate`'s fast
+   path) over the ramps stacked as rows of one matrix, each padded in
+   front with rest cycles so that all end together (at rest the padding
+   changes nothing), outputs kept (`_ramp_outputs`). Inside a ramp a
+   block's inputs are the ramp's polynomial, re-expanded about the block's
+   first cycle from the front end's centred form, so the block's products
+   act on its d + 1 coefficients instead of its L samples; the blocks
+   where padding meets a ramp, and the last, take their samples one by
+   one. This feeds the exact polynomial rather than the front end's
+   rounding of it: the outputs agree with stepping the front end's own
+   samples to 1e-11 of the table and the swing and 2e-10 of the GS-13
+   reading (a velocity, which shows each sample's ~1e-21 m of rounding).
+   (The moments could give those outputs too, at (d + 1)^2 products a
+   cycle, but their expansion from the ramp's end loses two digits on the
+   GS-13 reading and the table's second difference, so they are not used
+   there.)
+2. **the free response** of all those states at once, reduced on the fly
    to the metrics' maxima over each run's window (the same window
-   `simulate` would see: up to ``at + T + settle``).
+   `simulate` would see: up to ``at + T + settle``): every cycle while a
+   mode fast enough to hide between coarse samples still rings, then every
+   `stride`-th, carried superblock by superblock (`_coarse_free`), with the
+   blocks near each maximum evaluated cycle by cycle.
 
 A modal decomposition (eigenvalues and residues) would be cheaper still,
 but the shipped ham-isi models with a foton blend have eigenvector matrices
@@ -55,8 +66,9 @@ The table's settling time is the time from the ramp's start until the
 table stays within 1 % of the step of its target, for good: the free
 response is followed past the run's end until `Lifted.tail_bound` proves
 that no later sample can leave a tenth of the band (a bound from the
-energies of the remaining response and of its differences). Its overshoot is the largest excursion past the target, over
-the same span (exact when it is at least a tenth of the band).
+energies of the remaining response and of its differences). Its overshoot
+is the largest excursion past the target, over the same span (exact when
+it is at least a tenth of the band).
 
 Units are SI: s, and m (rad for rotational DOFs).
 """

@@ -76,12 +76,14 @@ def test_state_at_the_ramp_end_from_the_moments(platform, payload):
 def test_residuals_agree_with_simulations(metric):
     chain = rampsys.chain("ham-isi:blend=cps-only", "hsts", rate=RATE)
     settle = 6.0
-    for shape in ("p5", "cosine", "linear", "step"):
+    for shape, start in (("p5", 0.0), ("cosine", 0.0), ("linear", 0.0),
+                         ("step", 0.0), ("p7", -3e-4)):
         found = family.residuals(chain, shape, STEP, TIMES, metric,
-                                 settle=settle)
+                                 settle=settle, start=start)
         for T, value in zip(TIMES, found):
             sim = chain.with_shape(shape).simulate(
-                step=STEP, ramp_time=T, at=1.0, duration=1.0 + T + settle)
+                step=STEP, ramp_time=T, at=1.0, start=start,
+                duration=1.0 + T + settle)
             assert value == pytest.approx(getattr(sim.metrics, metric),
                                           rel=1e-9), (shape, T)
 
@@ -121,9 +123,10 @@ def test_outputs_during_the_ramp_from_its_polynomial(platform, rate):
     # shows at about 1e-10 of its peak; table and swing to 1e-11.
     chain = rampsys.chain(platform, "hsts", rate=rate)
     prep = family._prepare(chain)
-    for shape in ("p5", "cosine", "linear"):
+    for shape, start in (("p5", 0.0), ("cosine", 0.0), ("linear", 0.0),
+                         ("p7", 2e-4)):
         times = [0.0, 1.0 / rate, 0.3, 2.5, 6.1]
-        runs = family._Runs(prep, shape, STEP, times, 1.0, 0.0, 5.0)
+        runs = family._Runs(prep, shape, STEP, times, 1.0, start, 5.0)
         y, e, longest = family._ramp_outputs(prep, runs)
         u, cycles = runs.deviations()
         x0 = np.tile(-STEP * prep.unit_rest, (len(times), 1))
