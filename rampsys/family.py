@@ -379,14 +379,6 @@ class _Runs:
                 self._ramps.append(value[1:1 + K] - self.final)
         return self._ramps
 
-    def deviations(self):
-        """Inputs (runs, 1, cycles) from the final bias, padded in front."""
-        longest = int(self.cycles.max(initial=0))
-        u = np.full((len(self.times), 1, longest), self.rest_deviation)
-        for i, r in enumerate(self.ramps):
-            if r.size:
-                u[i, 0, longest - r.size:] = r
-        return u, longest
 
 
 def _batches(ramp_times, settle_cycles, rate, samples=_BATCH_SAMPLES):
@@ -406,23 +398,21 @@ def _batches(ramp_times, settle_cycles, rate, samples=_BATCH_SAMPLES):
 
 def _ramp_outputs(prep, runs):
     """The rows' outputs during the ramp, as `rampsys.fast.Lifted.run`
-    gives them for the ramps' samples padded in front to the longest
-    (`_Runs.deviations`): (y (runs, outputs, longest), the states at the
-    ramps' end (runs, n), longest), with the ramp's polynomial in each
-    block instead of its samples.
+    gives them for the ramps' samples (from the final value) padded in
+    front with rest cycles to the longest: (y (runs, outputs, longest), the
+    states at the ramps' end (runs, n), longest).
 
-    The block recursion of `rampsys.fast.Lifted.run`, each run padded in
-    front to the batch's longest ramp, so that every run's ramp ends at the
-    same cycle and block b starts s_b = (longest - b L) / rate before it.
-    Inside the ramp, a block's inputs are Q(s_b - i / rate) = sum_l a_l(b)
-    (i / rate)^l (the ramp's polynomial from its end, re-expanded about
-    the block's start), so the block's input-to-output and input-to-state
-    products, L x L p and L x n, reduce to (d + 1) x L p and (d + 1) x n
-    ones on the expansion's coefficients; the blocks where padding meets
-    the ramp, and the last partial one, take their inputs sample by sample
-    as block stepping does. The inputs are the exact polynomial rather than
-    its samples rounded as the front end rounds them: a difference of
-    rounding, about 1e-16 of the bias.
+    The block recursion of `rampsys.fast.Lifted.run` (`_block_recursion`),
+    every run's ramp ending at the same cycle. Inside a ramp, block b's
+    inputs are the front end's polynomial in centred time tt, re-expanded
+    about tt_b at the block's first cycle: P(tt_b + i / rate) - x_f =
+    sum_l a_l(b) (i / rate)^l, so the block's input-to-output and
+    input-to-state products, L x L p and L x n, become (d + 1) x L p and
+    (d + 1) x n ones on the coefficients (`_Prepared.block_basis`); the
+    blocks where padding meets a ramp, and the last, partial one, take their
+    samples one by one. The inputs are the exact polynomial rather than the
+    front end's rounding of it: a difference of about 1e-16 of the bias per
+    sample (module notes).
     """
     lifted = prep.during
     L, p, n = lifted.block, lifted.noutputs, lifted.nstates
@@ -671,7 +661,7 @@ def _batch_rows(prep, runs):
     first_table = e @ prep.table_start.T + target     # cycles end, end + 1
     tail_overshoot, tail_last = _table_tail(prep, e, band, direction)
     # During the ramp, all runs at once: each run is padded in front with
-    # rest cycles (`_Runs.deviations`), where the outputs hold their rest
+    # rest cycles (`_ramp_outputs`), where the outputs hold their rest
     # values, which every maximum below includes anyway (the table's rest
     # is outside its band and short of its target). The table as its
     # distance from the target, from the cycle before the ramp to the

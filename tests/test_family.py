@@ -128,7 +128,12 @@ def test_outputs_during_the_ramp_from_its_polynomial(platform, rate):
         times = [0.0, 1.0 / rate, 0.3, 2.5, 6.1]
         runs = family._Runs(prep, shape, STEP, times, 1.0, start, 5.0)
         y, e, longest = family._ramp_outputs(prep, runs)
-        u, cycles = runs.deviations()
+        # The front end's samples from the final value, padded in front
+        # with rest cycles to the longest, as the rows' pass lays them out.
+        cycles = max(r.size for r in runs.ramps)
+        u = np.full((len(times), 1, cycles), -STEP)
+        for i, r in enumerate(runs.ramps):
+            u[i, 0, cycles - r.size:] = r
         x0 = np.tile(-STEP * prep.unit_rest, (len(times), 1))
         y_ref, e_ref = prep.during.run(u, x0)
         assert longest == cycles and y.shape == y_ref.shape
