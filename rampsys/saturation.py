@@ -311,7 +311,11 @@ class InRange:
     def text(self):
         """One plain line for reports."""
         if self.ramp_time is not None:
-            return f"within range from {self.ramp_time:.3g} s"
+            text = f"within range from {self.ramp_time:.3g} s"
+            if self.ramp_time == 0 and self.fraction_at_step is not None:
+                text += (f" (a step peaks at {100 * self.fraction_at_step:.2g}"
+                         f" % of the range)")
+            return text
         text = (f"no ramp time up to {MAX_RAMP_TIME:g} s stays within range "
                 f"({self.fraction_at_max:.2g} x range at {MAX_RAMP_TIME:g} s)")
         if self.low_gain is not None:

@@ -141,6 +141,9 @@ def test_a_step_within_range_settles_the_search():
                                                    rel=1e-9)
     assert 0 < found.fraction_at_step < 1
     assert found.as_dict()["fraction_at_step"] == found.fraction_at_step
+    assert found.text() == (f"within range from 0 s (a step peaks at "
+                            f"{100 * found.fraction_at_step:.2g} % of the "
+                            f"range)")
     far = shortest_in_range(c, 1e-3, shape="linear", settle=5.0)
     assert far.fraction_at_step > 1 and far.fraction_at_max is not None
     assert far.fraction_at_max < far.fraction_at_step
