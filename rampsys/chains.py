@@ -164,6 +164,42 @@ class Chain:
         """Number of channels."""
         return len(self.payloads)
 
+    def channel_index(self, channel):
+        """The index of `channel`: one of `labels` (``"RY"``), an index, or,
+        on a single-channel chain, the degree of freedom its platform spec
+        names (``"X"`` for ``ham-isi``, whose label is ``"0"``).
+
+        Raises
+        ------
+        ValueError
+            Naming the channels there are.
+        """
+        if isinstance(channel, str) and channel in self.labels:
+            return self.labels.index(channel)
+        if isinstance(channel, numbers.Integral) and not isinstance(
+                channel, bool) and 0 <= channel < self.channels:
+            return int(channel)
+        if self.channels == 1 and channel in self.channel_names:
+            return 0
+        raise ValueError(f"channel must be one of "
+                         f"{', '.join(self.channel_names)} (or an index below "
+                         f"{self.channels}); got {channel!r}")
+
+    @property
+    def channel_names(self):
+        """The names `channel_index` takes: `labels`, or, for a single
+        channel whose platform spec names its degree of freedom, that."""
+        spec = self.platform_spec[0] if self.channels == 1 else None
+        if isinstance(spec, str):
+            from .models import describe
+            try:
+                dof = describe(spec, kind="platform")[1].get("dof")
+            except ValueError:
+                dof = None
+            if dof:
+                return [dof]
+        return list(self.labels)
+
     def group_of(self, channel):
         """(index of the platform that holds `channel`, its place in it)."""
         for g, members in enumerate(self.groups):

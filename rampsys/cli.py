@@ -101,11 +101,12 @@ def _simulate(args):
               channels=channels, shape=args.shape)
     step = args.step
     if args.channel is not None:        # the step on that channel alone
-        if args.channel not in c.labels:
+        if args.channel not in c.channel_names + c.labels:
             raise ValueError(f"--channel must be one of "
-                             f"{', '.join(c.labels)}; got {args.channel!r}")
-        step = [args.step if label == args.channel else 0.0
-                for label in c.labels]
+                             f"{', '.join(c.channel_names)}; got "
+                             f"{args.channel!r}")
+        index = c.channel_index(args.channel)
+        step = [args.step if i == index else 0.0 for i in range(c.channels)]
     sim = c.simulate(step=step, ramp_time=args.ramp_time,
                      start=args.start, at=args.at, duration=args.duration,
                      method=args.method, max_memory=max_memory,

@@ -335,13 +335,7 @@ def _channel(chain, channel):
         raise ValueError(f"compare on a chain of {chain.channels} channels "
                          f"({', '.join(chain.labels)}) needs channel=, the "
                          f"one whose bias changes")
-    if isinstance(channel, str) and channel in chain.labels:
-        return chain.labels.index(channel)
-    if isinstance(channel, int) and not isinstance(channel, bool) and \
-            0 <= channel < chain.channels:
-        return channel
-    raise ValueError(f"channel must be one of {', '.join(chain.labels)} (or "
-                     f"an index below {chain.channels}); got {channel!r}")
+    return chain.channel_index(channel)
 
 
 def _simulated_row(chain, shape, step, ramp_time, at, start, settle):

@@ -6,6 +6,7 @@ import sys
 
 import pytest
 
+import rampsys
 from rampsys.cli import main
 
 # 4096 Hz: the default blend (LIGO's, from a 4096 Hz foton file) runs at its
@@ -138,6 +139,26 @@ def test_simulate_a_tilt_bias_on_a_pair(capsys):
     code, out, err = run(capsys, "simulate", "--platform", "ham-isi:dof=X/RY,"
                          "blend=complementary", "--channel", "Z", *QUICK)
     assert code == 2 and "--channel must be one of X, RY; got 'Z'" in err
+
+
+def test_channel_on_a_single_channel_chain(capsys):
+    # ham-isi's one channel is its X: --channel X is that channel (the same
+    # run as without it); another DOF is refused, naming the one there is.
+    code, plain, _ = run(capsys, "simulate", "--no-plot", "--json", *QUICK)
+    code_x, named, _ = run(capsys, "simulate", "--channel", "X", "--no-plot",
+                           "--json", *QUICK)
+    assert code == code_x == 0
+    assert json.loads(named)["metrics"] == json.loads(plain)["metrics"]
+    code, out, err = run(capsys, "simulate", "--platform", "ham-isi:dof=RY",
+                         "--channel", "X", "--no-plot", *QUICK)
+    assert code == 2 and "--channel must be one of RY; got 'X'" in err
+    code, out, err = run(capsys, "compare", "--channel", "X", "--ramp-times",
+                         "5", "--shapes", "p5", "--no-plot", "--json")
+    assert code == 0 and json.loads(out)["rows"][0]["ramp_time"] == 5.0
+    chain = rampsys.chain("ideal", "pendulum", rate=256)
+    assert chain.channel_names == ["0"] and chain.channel_index("0") == 0
+    with pytest.raises(ValueError, match="one of 0 .*got 'X'"):
+        chain.channel_index("X")
 
 
 # --- output paths: checked before the run, one rule for every command -------
