@@ -794,6 +794,15 @@ class Comparison:
                              at=self._at, start=self._start,
                              settle=self._settle)
 
+    @property
+    def final_optic(self):
+        """Where the stepped channel's optic comes to rest after the bias
+        change, m (rad): the chain's DC gains at the final biases."""
+        from .simulation import final_optic
+        final = self._start + np.broadcast_to(
+            np.asarray(self._bias, dtype=float), (self.chain.channels,))
+        return float(final_optic(self.chain, final)[self.channel])
+
     def simulate(self, shape, ramp_time):
         """The full simulation of one (shape, ramp time) of this comparison."""
         return _simulate(self.chain, shape, self._bias, ramp_time, self._at,

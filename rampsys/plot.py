@@ -404,12 +404,8 @@ def plot_swings(comparison, ramp_times=None, *, shape=None):
     for ax, ramp_time in zip(axes, ramp_times):
         t, signal, end = comparison.series(
             shape, ramp_time, "swing" if about_table else "optic")
-        if not about_table and chain.channels > 1:
-            signal = signal - signal[-1]    # a pair's run ends at rest
-        elif not about_table:
-            signal = signal - chain.dc_gains()[0][
-                chain.linear[0].output_labels.index("optic")] * (
-                    comparison._start + comparison.step)
+        if not about_table:
+            signal = signal - comparison.final_optic
         value = np.max(np.abs(signal[t >= end - 0.5 / chain.rate]))
         ax.plot(t, signal, color=color, lw=0.9)
         ax.axvspan(comparison._at, end, color="0.5", alpha=0.12)

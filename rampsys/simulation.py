@@ -395,7 +395,10 @@ def _fast(chain, desired, ramp_time, rest):
     return outputs
 
 
-def _final_optic(chain, sched):
+def final_optic(chain, final):
+    """Where each channel's optic comes to rest (m or rad) once every
+    channel's bias holds at `final` (one value per channel): the chain's DC
+    gains, the tilt-horizontal coupling of a pair included."""
     out = np.empty(chain.channels)
     for lin, gain, members in zip(chain.linear, chain.dc_gains(),
                                   chain.groups):
@@ -404,7 +407,8 @@ def _final_optic(chain, sched):
         for j, i in enumerate(members):
             row = lin.output_labels.index("optic" if k == 1
                                           else f"optic[{j}]")
-            out[i] = gain[row] @ np.asarray(sched.final)[list(members)]
+            out[i] = gain[row] @ np.asarray(final, dtype=float)[
+                list(members)]
     return out
 
 
@@ -574,13 +578,12 @@ def _simulate(chain, *, step, ramp_time, start, at, duration, events, method,
         input_labels=chain.system.input_labels, sysname=chain.name,
         title=f"Bias change through {chain.name}", issiso=False,
         transpose=False, squeeze=False)
-    final_optic = _final_optic(chain, sched)
-    metrics, gs13 = _metrics(chain, t, outputs, labels, desired,
-                             final_optic)
+    optic_rest = final_optic(chain, sched.final)
+    metrics, gs13 = _metrics(chain, t, outputs, labels, desired, optic_rest)
     wall = _time.perf_counter() - began
     _warn_if_short(chain, sched, metrics, stacklevel)
     return Simulation(response, metrics, chain, sched, method, wall,
-                      final_optic, gs13)
+                      optic_rest, gs13)
 
 
 #: float64 rows of one value per cycle a run holds at its peak, per

@@ -199,3 +199,23 @@ def test_compare_a_tilt_bias_on_a_pair():
         assert a.rows[0].metrics[key] == pytest.approx(b.rows[0].metrics[key],
                                                        rel=1e-9)
     assert "on RY" in a.report()
+
+
+def test_swing_figure_of_a_pair_about_the_optics_rest():
+    # On the X channel of a pair, with the limit on the optic about its
+    # final position: the figure draws the optic less where the DC gains
+    # put it to rest (the tilt coupling included), not less the run's last
+    # sample, and its largest value after the ramp is the row's residual.
+    pair = rampsys.chain("ham-isi:blend=complementary,dof=X/RY", "hsts",
+                         rate=256)
+    cmp = rampsys.compare(pair, 1e-5, [3.0], shapes=["p5"], channel="X",
+                          fraction=0.01, metric="residual_optic_swing")
+    sim = cmp.simulate("p5", 3.0)
+    assert cmp.final_optic == pytest.approx(sim.final_optic[0], rel=1e-12)
+    line = cmp.plot_swings([3.0]).axes[0].lines[0]
+    drawn = np.asarray(line.get_ydata())
+    np.testing.assert_allclose(drawn, sim.signal("optic", 0)
+                               - sim.final_optic[0], rtol=0, atol=1e-18)
+    after = np.asarray(line.get_xdata()) >= sim.metrics.ramp_end_time[0]
+    assert np.max(np.abs(drawn[after])) == pytest.approx(
+        cmp.rows[0].metrics["residual_optic_swing"], rel=1e-9)
