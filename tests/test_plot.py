@@ -15,7 +15,10 @@ UNIT = re.compile(r"\((m|rad|s)(/s(²|³)?)?\)")
                                             ("ham-isi:dof=RY", "rad")])
 def test_simulation_figure(tmp_path, platform, unit):
     assert matplotlib.get_backend().lower() == "agg"
-    sim = rampsys.chain(platform, "hsts", rate=256).simulate(
+    # (512 Hz: at 256 Hz the RY file blend's realisation is sensitive enough
+    # that the fast path hands over to the reference, with a warning that
+    # tests/test_fast.py covers.)
+    sim = rampsys.chain(platform, "hsts", rate=512).simulate(
         step=1e-6, ramp_time=2.0, duration=8.0)
     fig = sim.plot(file=tmp_path / "sim.png")
     axes = fig.axes
