@@ -112,12 +112,10 @@ class _Prepared:
         self.step_rows = {}             # (step, at, start, settle) -> row
         self.unit_rest = lifted.steady_state([1.0])
         self.dc = np.asarray(sys.C) @ self.unit_rest + np.asarray(sys.D)[:, 0]
-        # During the ramp: the outputs whose peaks the metrics take; after
-        # it, every metric's output.
+        # During the ramp: the outputs whose peaks the metrics take (after
+        # it, `after_rows` below).
         self.ramp_outputs = ("table", "swing", "inertial")
-        self.after_outputs = ("table", "optic", "swing", "inertial")
         self.during = self._select(lifted, self.ramp_outputs)
-        self.after = self._select(lifted, self.after_outputs)
         # The table depends on the platform's states only (the payload hangs
         # from it and does not act back), so its energies, and its tail
         # bound, ignore the payload's slower ringing.
