@@ -128,6 +128,11 @@ def threshold(residual, limit, *, period, start=None, rtol=1e-4,
     (`scipy.optimize.minimize_scalar`) over its two neighbouring steps
     before it counts as passing.
 
+    At `t_max` there are no longer ramp times to check, so a run of passes
+    that reaches it (t_max itself included) settles T* even when it is
+    shorter than three periods: for a slow payload (period 20 s, say) T*
+    can lie within three periods of the front end's 100 s.
+
     Examples
     --------
     >>> from rampsys.recommend import threshold
@@ -210,7 +215,10 @@ def threshold(residual, limit, *, period, start=None, rtol=1e-4,
             # failure (a lobe needs half a period to rise from a zero)
             k += 2 if v > 3 * limit and batch == 1 else 1
         fail = last_failure()
-        if passing < needed:
+        # At t_max (the front end's clamp) there are no longer ramp times
+        # to see: a run of passes that reaches it, t_max included, is enough.
+        at_clamp = passing < needed and k > top and off_grid(t_max) <= limit
+        if passing < needed and not at_clamp:
             return Threshold(None, (fail, math.inf), len(cache) + len(extra))
         if fail is None:
             # Everything from the start up passes: go down to a failure.
@@ -219,11 +227,16 @@ def threshold(residual, limit, *, period, start=None, rtol=1e-4,
                 k -= 1
             fail = last_failure() if k >= 1 else 0.0
             break
-        if sum(1 for x in cache if x * step > fail) >= needed:
+        if at_clamp or sum(1 for x in cache if x * step > fail) >= needed:
             break
         # A refined lobe failed late in the run of passes: scan on.
     later = [x * step for x in cache if x * step > fail and cache[x] <= limit]
-    lo, hi = fail, min(later) if later else fail + step
+    if at_clamp and fail < t_max:
+        later.append(t_max)     # (within a step of the last grid point)
+    if not later:
+        # (at the clamp: a refined lobe fails after every passing sample)
+        return Threshold(None, (fail, math.inf), len(cache) + len(extra))
+    lo, hi = fail, min(later)
     if lo <= 0.0 and off_grid(0.0) <= limit:
         root = 0.0                  # even a step meets the limit
     else:

@@ -129,6 +129,21 @@ def test_a_payload_slower_than_the_front_end_allows(capsys):
     assert "none<=100" in out
 
 
+def test_an_answer_within_three_periods_of_the_clamp():
+    # A 0.05 Hz pendulum on a table that follows the ramp: T* (3.5 periods,
+    # 70 s) is closer to the front end's 100 s than the three periods the
+    # scan would like to see pass; the passes up to 100 s settle it, by
+    # either method, at the closed form's answer.
+    c = rampsys.chain("ideal", "pendulum:f0=0.05,q=100", rate=64)
+    fast = rampsys.compare(c, STEP, [50.0], shapes=["p5"], fraction=0.01)
+    slow = rampsys.compare(c, STEP, [50.0], shapes=["p5"], fraction=0.01,
+                           method="simulate")
+    a, b = fast.recommended["p5"], slow.recommended["p5"]
+    assert a.ramp_time == pytest.approx(b.ramp_time, rel=1e-6)
+    assert a.ramp_time == pytest.approx(a.closed_form, rel=0.005)
+    assert 65 < a.ramp_time < 75
+
+
 def test_progress_on_request(capsys):
     code = main(["compare", "--platform", "ideal", "--payload", "pendulum",
                  "--rate", "128", "--ramp-times", "2,4", "--shapes", "p5",

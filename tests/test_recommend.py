@@ -47,6 +47,25 @@ def test_a_lobe_peak_between_scan_points_is_not_missed():
     assert found.ramp_time > 11.0
 
 
+@pytest.mark.parametrize("period", [20.0, 28.0])
+def test_an_answer_within_three_periods_of_the_clamp(period):
+    # A slow payload: T* (3.55 periods for the p5 at 1 %) lies less than
+    # three periods below the front end's 100 s, so the scan can only see
+    # passes up to the clamp; that settles it. At 28 s the answer, 99.4 s,
+    # lies past the last grid point (98 s) before the clamp.
+    def fn(t):
+        return residual("p5", t, period)
+
+    found = threshold(fn, 0.01, period=period)
+    last_fail = brute_force(fn, 0.01, t_max=100.0)
+    assert last_fail < found.ramp_time <= last_fail * 1.005
+    assert closed_form_threshold("p5", 0.01, period) == pytest.approx(
+        found.ramp_time, rel=1e-3)
+    # A period so long that 100 s is under two periods: nothing passes.
+    assert threshold(lambda t: residual("p5", t, 60.0), 0.01,
+                     period=60.0).ramp_time is None
+
+
 def test_no_ramp_time_meets_an_impossible_limit():
     found = threshold(lambda t: 1.0, 0.5, period=1.0)
     assert found.ramp_time is None and found.bracket[1] == math.inf
