@@ -8,6 +8,15 @@ from support import compile_ramp_p5, find_compiler, find_listing
 matplotlib.use("Agg")   # plots in tests never need a screen
 
 
+@pytest.fixture(autouse=True)
+def _close_figures():
+    # Figures a test draws are closed after it, so that they do not pile up
+    # (pyplot keeps every figure until closed).
+    yield
+    import matplotlib.pyplot as plt
+    plt.close("all")
+
+
 @pytest.fixture(scope="session")
 def c_ramp_p5(tmp_path_factory):
     """Factory: rate -> runner of the compiled C listing (skips without it)."""
