@@ -75,6 +75,7 @@ Units are SI: s, and m (rad for rotational DOFs).
 
 import hashlib
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -108,7 +109,8 @@ class _Prepared:
         self.index = {name: labels.index(name) for name in labels}
         lifted = chain.lifted[0]        # shared with the chain's fast path
         self.lifted = lifted
-        self._moments = {}
+        self._moments = {}              # degree -> _Moments
+        self._basis = {}                # degree -> block_basis
         self.step_rows = {}             # (step, at, start, settle) -> row
         self.unit_rest = lifted.steady_state([1.0])
         self.dc = np.asarray(sys.C) @ self.unit_rest + np.asarray(sys.D)[:, 0]
@@ -151,15 +153,14 @@ class _Prepared:
         and coefficients to the block's outputs (the observability rows
         over the input-to-output Toeplitz ones), and coefficients to the
         next block's state."""
-        key = ("basis", degree)
-        if key not in self._moments:
+        if degree not in self._basis:
             lifted = self.during
             i = np.arange(lifted.block) / self.rate
             W = i[None, :] ** np.arange(degree + 1)[:, None]     # (l, L)
-            self._moments[key] = (
+            self._basis[degree] = (
                 np.vstack([lifted._obs_t, W @ lifted._toeplitz_t]),
                 W @ lifted._gamma_t)
-        return self._moments[key]
+        return self._basis[degree]
 
     def moments(self, degree):
         """The `_Moments` of ramp polynomials up to `degree`, built once."""
@@ -171,7 +172,7 @@ class _Prepared:
 class _Moments:
     """The state at a ramp's end for any ramp time, in a few products, from
     moments of the chain's impulse response (module notes: "the state at
-    the ramp's end").
+    each ramp's end").
 
     In `Lifted`'s balanced coordinates, with ``h_m = A^(m-1) B`` and
     ``t_m = m / rate``, the ramp's sample m cycles before its end is
@@ -247,6 +248,15 @@ class _Moments:
         return e * lifted._scale
 
 
+class _Ramps(NamedTuple):
+    """`_ramp_polynomials`'s answer, one row per ramp time."""
+
+    cycles: np.ndarray      # K, the ramp's cycles before x_f holds
+    from_end: np.ndarray    # q: sample - x_f = sum_j q_j (m / rate)^j
+    centred: np.ndarray     # c - x_f: sample - x_f = sum_i c_i tt^i
+    totals: np.ndarray      # N = int(rate T)
+
+
 def _ramp_cycles(shape, ramp_time, rate):
     """Cycles the front end's ramp of `ramp_time` s is under way before the
     final value holds (`rampsys.ramp`): samples k = 1 .. N - 1 of its
@@ -257,14 +267,12 @@ def _ramp_cycles(shape, ramp_time, rate):
     return N - 1 if N >= 2 else 0
 
 
-def _ramp_polynomials(shape, step, ramp_times, rate, start, *,
-                      centred=False):
-    """Per ramp time: the front end's ramp cycles K and the coefficients q
-    (runs, d + 1) of Q(t) = sample - x_f at t = m / rate, m cycles before
-    the ramp's end (`rampsys.ramp`'s own coefficients c, in centred time
-    tt = (N/2 - m) / rate, shifted to the end). With `centred`, also c
-    itself less x_f (runs, d + 1), better conditioned inside the ramp
-    (|tt| <= T/2), and N per ramp time."""
+def _ramp_polynomials(shape, step, ramp_times, rate, start):
+    """The front end's ramps as polynomials, per ramp time: a `_Ramps` of
+    the ramp cycles K, the coefficients q (runs, d + 1) of Q(t) = sample -
+    x_f at t = m / rate, m cycles before the ramp's end, the front end's own
+    coefficients c less x_f (`rampsys.ramp`, in centred time tt = (N/2 - m)
+    / rate, |tt| <= T/2: better conditioned inside the ramp), and N."""
     form = ramp_form(shape)
     d = max(form.degree, 0)
     final = start + step
@@ -288,9 +296,7 @@ def _ramp_polynomials(shape, step, ramp_times, rate, start, *,
         tau = N / (2.0 * rate)
         # Q(t) = P(tau - t): q_j = (-1)^j sum_i C(i, j) c_i tau^(i - j)
         q[i] = (-1.0) ** k * (c @ (binomial * tau ** np.maximum(lag, 0)))
-    if centred:
-        return cycles, q, own, np.where(cycles > 0, cycles + 1, 0)
-    return cycles, q
+    return _Ramps(cycles, q, own, np.where(cycles > 0, cycles + 1, 0))
 
 
 def _coarse_sampling(A, rate, block):
@@ -355,7 +361,7 @@ class _Runs:
         # The front end's ramp cycles (from the cycle the bias changes to
         # the last before the final value holds) and its polynomial.
         self.cycles, self.q, self.centred, self.totals = _ramp_polynomials(
-            shape, step, self.times, rate, start, centred=True)
+            shape, step, self.times, rate, start)
         self.end = k0 + self.cycles
         # The run's last cycle, as `simulate` lays out at + T + settle.
         self.last = np.array([int(round((at + T + settle) * rate))
@@ -575,7 +581,7 @@ def residuals(chain, shape, step, ramp_times, metric, *, at=1.0, start=0.0,
         return np.full(times.size, abs(offset))
     # The state at each ramp's end from the moments (no pass over the
     # ramp), then the free response's maxima over each run's window.
-    cycles, q = _ramp_polynomials(shape, step, times, rate, start)
+    cycles, q, _, _ = _ramp_polynomials(shape, step, times, rate, start)
     moments = prep.moments(q.shape[1] - 1)
     end = int(round(at * rate)) + cycles
     last = np.round((at + times + settle) * rate).astype(int)

@@ -23,7 +23,8 @@ TIMES = [0.0, 0.5 / RATE, 1.5 / RATE, 0.37, 2.0, 4.4321, 13.0]
 def test_ramp_polynomial_is_the_front_ends_samples(shape, start):
     # Q(t_m) = sample - x_f, m cycles before the end, for every cycle of the
     # ramp as `ramp_signal` (bit for bit the block) computes it.
-    cycles, q = family._ramp_polynomials(shape, STEP, TIMES, RATE, start)
+    cycles, q, _, _ = family._ramp_polynomials(shape, STEP, TIMES, RATE,
+                                               start)
     final = start + STEP
     for T, K, coefficients in zip(TIMES, cycles, q):
         n = int(RATE * T)
@@ -65,7 +66,8 @@ def test_state_at_the_ramp_end_from_the_moments(platform, payload):
     for shape in ("p5", "p7", "cosine", "linear"):
         times = [0.37, 4.4321, 13.0]
         runs = family._Runs(prep, shape, STEP, times, 1.0, 0.0, 1.0)
-        cycles, q = family._ramp_polynomials(shape, STEP, times, RATE, 0.0)
+        cycles, q, _, _ = family._ramp_polynomials(shape, STEP, times, RATE,
+                                                   0.0)
         found = prep.moments(q.shape[1] - 1).ends(cycles, q, STEP) @ C.T
         exact = np.array([_stepped(chain, r) for r in runs.ramps]) @ C.T
         scale = np.max(np.abs(exact), axis=0)
