@@ -44,6 +44,7 @@ run's. Units are SI: ramp times in s, residuals in m (rad for rotational
 DOFs).
 """
 
+import functools
 import math
 import warnings
 from dataclasses import dataclass
@@ -414,12 +415,13 @@ def _recommend_task(chain, shape, step, limit, metric, at, start, settle,
     ramp_time = with_uncertainty(found.ramp_time, freq_uncertainty)
     rule = three_times_rule(1.0 / chain.lowest_mode)
 
-    def row(t):
-        return _sweep_task(chain, shape, step, [t], at, start, settle,
-                           method)[0]
-
-    at_star = None if ramp_time is None else row(ramp_time)
-    rule_metrics = row(rule) if rule <= RAMP_TIME_MAX else None
+    # Both rows in one batch (the family's passes share their work).
+    wanted = [ramp_time, rule if rule <= RAMP_TIME_MAX else None]
+    given = [t for t in wanted if t is not None]
+    measured = iter(_sweep_task(chain, shape, step, given, at, start, settle,
+                                method) if given else [])
+    at_star, rule_metrics = [None if t is None else next(measured)
+                             for t in wanted]
     in_range = shortest_in_range(chain, step, shape=shape, at=at, start=start,
                                  settle=settle)
     return found, ramp_time, at_star, rule_metrics, in_range
@@ -432,16 +434,12 @@ def _one_blas(task, *args):
         return task(*args)
 
 
-_controller = []
-
-
+@functools.lru_cache(maxsize=None)
 def _blas():
     # One threadpoolctl controller per process: building one scans every
     # loaded library, which costs more than a small task.
-    if not _controller:
-        from threadpoolctl import ThreadpoolController
-        _controller.append(ThreadpoolController())
-    return _controller[0]
+    from threadpoolctl import ThreadpoolController
+    return ThreadpoolController()
 
 
 def _scale(chain, step):

@@ -53,8 +53,8 @@ ramp's end and then one vectorised pass of free responses:
    to the metrics' maxima over each run's window (the same window
    `simulate` would see: up to ``at + T + settle``): every cycle while a
    mode fast enough to hide between coarse samples still rings, then every
-   `stride`-th, carried superblock by superblock (`_coarse_free`), with the
-   blocks near each maximum evaluated cycle by cycle.
+   `stride`-th, carried superblock by superblock (`Lifted.coarse_free`),
+   with the blocks near each maximum evaluated cycle by cycle.
 
 A modal decomposition (eigenvalues and residues) would be cheaper still,
 but the shipped ham-isi models with a foton blend have eigenvector matrices
@@ -73,6 +73,7 @@ it is at least a tenth of the band).
 Units are SI: s, and m (rad for rotational DOFs).
 """
 
+import functools
 import hashlib
 import math
 from typing import NamedTuple
@@ -165,7 +166,7 @@ class _Prepared:
     def moments(self, degree):
         """The `_Moments` of ramp polynomials up to `degree`, built once."""
         if degree not in self._moments:
-            self._moments[degree] = _Moments(self.lifted, self.rate, degree)
+            self._moments[degree] = _Moments(self, degree)
         return self._moments[degree]
 
 
@@ -190,9 +191,10 @@ class _Moments:
     cancellation is that of the ramp polynomial's own coefficients.
     """
 
-    def __init__(self, lifted, rate, degree):
-        self.lifted, self.rate, self.degree = lifted, rate, degree
-        L = lifted.block
+    def __init__(self, prep, degree):
+        lifted = prep.lifted
+        self.lifted, self.rate, self.degree = lifted, prep.rate, degree
+        rate, L = prep.rate, lifted.block
         scale = lifted._scale
         impulse = lifted._powers[:L] @ (lifted.B[:, 0] / scale)   # h_1..h_L
         t = np.arange(1, L + 1) / rate
@@ -200,10 +202,7 @@ class _Moments:
         self.head = np.zeros((L + 1, degree + 1, lifted.nstates))
         self.head[1:] = np.cumsum(weights[:, :, None] * impulse[:, None, :],
                                   axis=0)
-        k = np.arange(degree + 1)
-        self.binomial = np.array([[math.comb(i, j) for j in k] for i in k],
-                                 dtype=float)                     # C(i, j)
-        rest = lifted.steady_state([1.0]) / scale
+        rest = prep.unit_rest / scale
         self.blocks = 0
         self.prefix = np.zeros((1, degree + 1, lifted.nstates))  # P_t(0)
         self.rest = np.empty((0, lifted.nstates))                # Phi^b rest
@@ -216,13 +215,10 @@ class _Moments:
             return
         lifted, L, d = self.lifted, self.lifted.block, self.degree
         count = max(blocks - self.blocks, self.blocks, 64)
-        states = _block_states(lifted, self._next * lifted._scale, count + 1)
+        states = lifted.block_states(self._next * lifted._scale, count + 1)
         self._next = states[:, count]
         b = self.blocks + np.arange(count)
-        k = np.arange(d + 1)
-        lag = k[:, None] - k[None, :]                         # t - p
-        tb = (b * L / self.rate)[:, None, None] ** np.maximum(lag, 0)
-        weight = np.where(lag >= 0, self.binomial, 0.0) * tb  # (count, t, p)
+        weight = _shift(b * L / self.rate, d)                 # (count, t, p)
         W = np.einsum("btp,pbn->btn", weight, states[:d + 1, :count])
         self.prefix = np.concatenate(
             [self.prefix, self.prefix[-1] + np.cumsum(W, axis=0)])
@@ -236,11 +232,9 @@ class _Moments:
         lifted, L = self.lifted, self.lifted.block
         b, r = np.divmod(np.asarray(cycles, dtype=int), L)
         self._grow(int(b.max()) + 1)
-        k = np.arange(self.degree + 1)
-        lag = k[None, :] - k[:, None]                         # j - t
-        tr = (r / self.rate)[:, None, None] ** np.maximum(lag, 0)
-        shift = np.where(lag >= 0, self.binomial.T, 0.0) * tr  # (runs, t, j)
-        q_shift = np.einsum("rtj,rj->rt", shift, q)            # Q(t + t_r)
+        # Q(t + t_r): the polynomial from the block-aligned part on
+        q_shift = np.einsum("rj,rjt->rt", q, _shift(r / self.rate,
+                                                     self.degree))
         blocks = np.einsum("rt,rtn->rn", q_shift, self.prefix[b]) \
             - step * self.rest[b]
         e = np.einsum("rj,rjn->rn", q, self.head[r]) + np.einsum(
@@ -255,6 +249,26 @@ class _Ramps(NamedTuple):
     from_end: np.ndarray    # q: sample - x_f = sum_j q_j (m / rate)^j
     centred: np.ndarray     # c - x_f: sample - x_f = sum_i c_i tt^i
     totals: np.ndarray      # N = int(rate T)
+
+
+@functools.lru_cache(maxsize=None)
+def _pascal(degree):
+    """C(i, j) for 0 <= i, j <= degree (zero above the diagonal), read-only:
+    the binomial weights every polynomial shift here uses."""
+    k = range(degree + 1)
+    table = np.array([[math.comb(i, j) for j in k] for i in k], dtype=float)
+    table.setflags(write=False)
+    return table
+
+
+def _shift(x, degree):
+    """M[..., i, j] = C(i, j) x^(i - j) (0 for j > i), x broadcast: a
+    polynomial's coefficients c about 0 become c @ M about x, for
+    p(x + t) = sum_j (c @ M)_j t^j."""
+    x = np.asarray(x, dtype=float)[..., None, None]
+    k = np.arange(degree + 1)
+    lag = k[:, None] - k[None, :]
+    return _pascal(degree) * np.where(lag >= 0, x, 1.0) ** np.maximum(lag, 0)
 
 
 def _ramp_cycles(shape, ramp_time, rate):
@@ -276,10 +290,7 @@ def _ramp_polynomials(shape, step, ramp_times, rate, start):
     form = ramp_form(shape)
     d = max(form.degree, 0)
     final = start + step
-    k = np.arange(d + 1)
-    lag = k[:, None] - k[None, :]
-    binomial = np.where(lag >= 0, np.array(
-        [[math.comb(a, b) for b in k] for a in k], dtype=float), 0.0)
+    sign = (-1.0) ** np.arange(d + 1)
     q = np.zeros((len(ramp_times), d + 1))
     own = np.zeros((len(ramp_times), d + 1))
     cycles = np.zeros(len(ramp_times), dtype=int)
@@ -295,7 +306,7 @@ def _ramp_polynomials(shape, step, ramp_times, rate, start):
         own[i] = c
         tau = N / (2.0 * rate)
         # Q(t) = P(tau - t): q_j = (-1)^j sum_i C(i, j) c_i tau^(i - j)
-        q[i] = (-1.0) ** k * (c @ (binomial * tau ** np.maximum(lag, 0)))
+        q[i] = sign * (c @ _shift(tau, d))
     return _Ramps(cycles, q, own, np.where(cycles > 0, cycles + 1, 0))
 
 
@@ -406,7 +417,7 @@ def _ramp_outputs(prep, runs):
     front with rest cycles to the longest: (y (runs, outputs, longest), the
     states at the ramps' end (runs, n), longest).
 
-    The block recursion of `rampsys.fast.Lifted.run` (`_block_recursion`),
+    The block recursion of `rampsys.fast.Lifted.run` (`Lifted.recursion`),
     every run's ramp ending at the same cycle. Inside a ramp, block b's
     inputs are the front end's polynomial in centred time tt, re-expanded
     about tt_b at the block's first cycle: P(tt_b + i / rate) - x_f =
@@ -437,10 +448,10 @@ def _ramp_outputs(prep, runs):
     for m in range(1, d + 1):
         powers[:, :, m] = powers[:, :, m - 1] * ttb
     # a_l = sum_m C(m + l, l) c_(m + l) tt_b^m
+    pascal = _pascal(d)
     weights = np.zeros((runs_n, d + 1, d + 1))                # (r, m, l)
     for l in range(d + 1):
-        for m in range(d + 1 - l):
-            weights[:, m, l] = math.comb(m + l, l) * runs.centred[:, m + l]
+        weights[:, :d + 1 - l, l] = pascal[l:, l] * runs.centred[:, l:]
     a = powers @ weights                                      # (r, b, l)
     first_ramp_block = -(-pad // L)                 # whole blocks of ramp
     padding = np.zeros(d + 1)
@@ -472,7 +483,7 @@ def _ramp_outputs(prep, runs):
     x0 = np.tile(runs.rest_deviation * prep.unit_rest / lifted._scale,
                  (runs_n, 1))
     states = np.empty((runs_n, total, n))
-    states[:, :blocks], x = _block_recursion(lifted, x0, drive)
+    states[:, :blocks], x = lifted.recursion(x0, drive)
     if partial:
         states[:, blocks] = x
         tail = np.zeros((runs_n, L))
@@ -487,44 +498,6 @@ def _ramp_outputs(prep, runs):
     y = y.reshape(runs_n, total, L, p).transpose(0, 3, 1, 2).reshape(
         runs_n, p, total * L)[:, :, :longest]
     return y, x * lifted._scale, longest
-
-
-#: Blocks the rows' recursion steps at once (`_block_recursion`).
-_STRIDE_BLOCKS = 4
-
-
-def _block_recursion(lifted, x0, drive):
-    """States (balanced) at the starts of blocks 0 .. B - 1, and after the
-    last, of x_(b+1) = A^L x_b + drive_b: as `Lifted.run` steps it, but
-    `_STRIDE_BLOCKS` blocks per Python step (A^(S L) and the stride's drive
-    as sums of two doubles, so neither's rounding accumulates), the blocks
-    between filled in afterwards, all strides at once."""
-    S = _STRIDE_BLOCKS
-    runs, blocks, n = drive.shape
-    phi_t, low_t = lifted._phi.T, lifted._phi_low.T
-    high_t, lo_t = _power_of_blocks(lifted, S)
-    strides = blocks // S
-    # The stride's drive: sum_j A^(L (S - 1 - j)) drive_(b + j).
-    strided = drive[:, :strides * S].reshape(runs, strides, S, n)
-    carried = strided[:, :, 0]
-    for j in range(1, S):
-        carried = carried @ phi_t + (carried @ low_t + strided[:, :, j])
-    states = np.empty((runs, blocks, n))
-    x = np.asarray(x0, dtype=float)
-    for m in range(strides):
-        states[:, m * S] = x
-        x = x @ high_t + (x @ lo_t + carried[:, m])
-    # The blocks inside each stride, from its first.
-    if strides:
-        within = states[:, :strides * S].reshape(runs, strides, S, n)
-        for j in range(1, S):
-            before = within[:, :, j - 1]
-            within[:, :, j] = before @ phi_t + (before @ low_t
-                                                + strided[:, :, j - 1])
-    for b in range(strides * S, blocks):
-        states[:, b] = x
-        x = x @ phi_t + (x @ low_t + drive[:, b])
-    return states, x
 
 
 def residuals(chain, shape, step, ramp_times, metric, *, at=1.0, start=0.0,
@@ -680,10 +653,10 @@ def _batch_rows(prep, runs):
     past = table[:, :longest + 1]
     past_ramp = np.max(past, axis=1) if direction > 0 else \
         -np.min(past, axis=1)
-    outside = np.abs(past) > band
-    pad = longest - runs.cycles
-    last_inside_ramp = np.where(outside.any(axis=1), np.maximum(
-        longest - np.argmax(outside[:, ::-1], axis=1) - pad, 0), 0)
+    # the last cycle outside the band, counted from the cycle before the
+    # ramp (index 0, outside unless the table does not move)
+    last_inside_ramp = np.maximum(
+        _last_true(np.abs(past) > band) - (longest - runs.cycles), 0)
     swing_during = np.max(np.abs(y[:, 1] + final_of["swing"]), axis=1,
                           initial=0.0)
     inertial_during = np.max(np.abs(y[:, 2] + final_of["inertial"]),
@@ -720,6 +693,12 @@ def _batch_rows(prep, runs):
     return rows_out
 
 
+def _last_true(mask):
+    """Per row of `mask`, the index of its last True (-1 if none)."""
+    found = mask.shape[1] - 1 - np.argmax(mask[:, ::-1], axis=1)
+    return np.where(mask.any(axis=1), found, -1)
+
+
 def _table_tail(prep, e, band, direction):
     """After the ramp, per run: the table's largest excursion past its
     target (m) and the last free-response cycle outside the band (-1 if
@@ -728,8 +707,8 @@ def _table_tail(prep, e, band, direction):
     Followed chunk by chunk until the tail bound shows that no later cycle
     of any run can leave a tenth of the band; sampled as `_free_maxima`
     does (every cycle for the first `prep.dense_blocks` blocks, then every
-    `prep.stride`-th, `_coarse_free`), with the blocks that decide the last
-    cycle outside and the largest excursion evaluated cycle by cycle.
+    `prep.stride`-th, `Lifted.coarse_free`), with the blocks that decide the
+    last cycle outside and the largest excursion evaluated cycle by cycle.
     """
     lifted, L, stride = prep.table, prep.table.block, prep.stride
     runs = e.shape[0]
@@ -744,31 +723,25 @@ def _table_tail(prep, e, band, direction):
         if first < dense:
             # Every cycle, up to the dense blocks' end.
             count = min(chunk, dense - first)
-            states = _block_states(lifted, x * lifted._scale, count + 1)
+            states = lifted.block_states(x * lifted._scale, count + 1)
             x = states[:, count]
             dev = (states[:, :count] @ lifted._obs_t).reshape(runs,
                                                               count * L)
             cycles = first * L + np.arange(count * L)
             overshoot = np.maximum(overshoot, (dev * direction).max(axis=1))
-            out = np.abs(dev) > band
-            real = np.where(out.any(axis=1), dev.shape[1] - 1
-                            - np.argmax(out[:, ::-1], axis=1), -1)
+            real = _last_true(np.abs(dev) > band)
             last_out = np.where(real >= 0, cycles[np.maximum(real, 0)],
                                 last_out)
         else:
             count = chunk
-            coarse, supers, x = _coarse_free(lifted, x, count, stride)
+            coarse, supers, x = lifted.coarse_free(x, count, stride)
             dev = coarse.reshape(runs, count * per)
             cycles = first * L + np.arange(dev.shape[1]) * stride
             refine = np.zeros((runs, count), dtype=bool)
             signed = dev * direction
             overshoot = np.maximum(overshoot, signed.max(axis=1))
-            out = np.abs(dev) > band
-            real = np.where(out.any(axis=1), dev.shape[1] - 1
-                            - np.argmax(out[:, ::-1], axis=1), -1)
-            near = np.abs(dev) > 0.97 * band
-            near_last = np.where(near.any(axis=1), dev.shape[1] - 1
-                                 - np.argmax(near[:, ::-1], axis=1), -1)
+            real = _last_true(np.abs(dev) > band)
+            near_last = _last_true(np.abs(dev) > 0.97 * band)
             for r in range(runs):
                 if near_last[r] < 0:
                     continue
@@ -782,8 +755,8 @@ def _table_tail(prep, e, band, direction):
             refine[:, 1:] |= refine[:, :-1]
             run_index, block_index = np.nonzero(refine)
             if run_index.size:
-                values = _states_at(lifted, supers, run_index,
-                                    block_index) @ lifted._obs_t
+                values = lifted.states_at(supers, run_index,
+                                          block_index) @ lifted._obs_t
                 exact = (first + block_index)[:, None] * L + np.arange(L)
                 np.maximum.at(overshoot, run_index,
                               (values * direction).max(axis=1))
@@ -798,106 +771,12 @@ def _table_tail(prep, e, band, direction):
                        for k, ok in zip(last_out, settled)]
 
 
-#: Blocks per superblock of the coarse free response (`_coarse_free`).
-_SUPER = 8
-
-
-def _coarse_free(lifted, x, blocks, stride):
-    """The free response from balanced states `x` (runs, n), every
-    `stride`-th cycle of `blocks` blocks: (samples (runs, blocks, L /
-    stride, outputs), the superblock states (runs, ceil(blocks / S), n)
-    for `_states_at`, and the balanced state after ceil(blocks / S) S
-    blocks).
-
-    The state is carried superblock by superblock (S = `_SUPER` blocks,
-    A^(S L) as the sum of two doubles, so that its rounding does not
-    accumulate), and each superblock's samples are one product with the
-    observability rows of its S blocks: n^2 per S blocks instead of per
-    block, which is what the free response cost when each block's state
-    was formed.
-    """
-    S, L, n, k = _SUPER, lifted.block, lifted.nstates, lifted.noutputs
-    # Cached with the rows it was formed from (`Lifted.select` and
-    # `observe` copy an object's attributes, but not its rows).
-    cache = lifted.__dict__.setdefault("_coarse", {})
-    if stride not in cache or cache[stride][0] is not lifted._obs_t:
-        stack = lifted._block_powers(S)
-        cols = [i * k + r for i in range(0, L, stride) for r in range(k)]
-        rows = lifted._obs_t[:, cols]
-        cache[stride] = (lifted._obs_t, np.concatenate(
-            [stack[j].T @ rows for j in range(S)], axis=1))
-    samples = cache[stride][1]
-    high_t, low_t = _power_of_blocks(lifted, S)
-    runs = x.shape[0]
-    supers = -(-blocks // S)
-    states = np.empty((runs, supers, n))
-    for m in range(supers):
-        states[:, m] = x
-        x = x @ high_t + x @ low_t
-    values = (states @ samples).reshape(runs, supers * S, L // stride, k)
-    return values[:, :blocks], states, x
-
-
-def _power_of_blocks(lifted, count):
-    """A^(count L) as two doubles, transposed (high, low), from A^L's two
-    in extended precision: a step of `count` blocks whose rounding does not
-    accumulate. Shared by every output selection of the same system."""
-    key = ("block_power", count)
-    powers = lifted._shared.get(key)
-    if powers is None:
-        exact = np.eye(lifted.nstates, dtype=np.longdouble)
-        one = lifted._phi.astype(np.longdouble) + lifted._phi_low
-        for _ in range(count):
-            exact = one @ exact
-        high = exact.astype(float)
-        powers = lifted._shared[key] = (
-            high.T.copy(), (exact - high).astype(float).T.copy())
-    return powers
-
-
-def _states_at(lifted, supers, run_index, block_index):
-    """Balanced states of the given (run, block) pairs, from the
-    superblock states of `_coarse_free`."""
-    stack = lifted._block_powers(_SUPER)
-    within = block_index % _SUPER
-    starts = supers[run_index, block_index // _SUPER]
-    out = np.empty_like(starts)
-    for j in np.unique(within):
-        pick = within == j
-        out[pick] = starts[pick] @ stack[j].T
-    return out
-
-
-def _block_states(lifted, e, blocks):
-    """States (balanced) at the starts of blocks 0 .. blocks - 1."""
-    x = np.asarray(e, dtype=float) / lifted._scale
-    runs, n = x.shape
-    out = np.empty((runs, blocks, n))
-    # [(A^L)^0' (A^L)^1' ... ] side by side: a row of states per product,
-    # for up to 512 blocks (formed as far as asked for).
-    width = min(512, blocks)
-    side = lifted._shared.get("powers_side")
-    if side is None or side.shape[1] < width * n:
-        stack = lifted._block_powers(width)
-        side = stack[:width].transpose(2, 0, 1).reshape(n, width * n).copy()
-        lifted._shared["powers_side"] = side
-    for first in range(0, blocks, width):
-        count = min(width, blocks - first)
-        out[:, first:first + count] = (x @ side[:, :count * n]).reshape(
-            runs, count, n)
-        if first + count < blocks:
-            stack = lifted._block_powers(count)
-            x = x @ (lifted._phi @ stack[count - 1] + lifted._phi_low
-                     @ stack[count - 1]).T
-    return out
-
-
 def _free_maxima(prep, lifted, e, last, offsets):
     """Per run and row, max |y + offset| of the free response from `e` over
     cycles 0 .. last[run, row].
 
     Cycles are evaluated one by one for the first `prep.dense_blocks`
-    blocks, then every `prep.stride`-th (`_coarse_free`): by then every
+    blocks, then every `prep.stride`-th (`Lifted.coarse_free`): by then every
     mode fast enough to move between two samples (above rate / (20
     stride)) has decayed below 1e-9, so the largest sample lies beside a
     coarse one within 3 % of the coarse maximum; the blocks holding those
@@ -908,7 +787,7 @@ def _free_maxima(prep, lifted, e, last, offsets):
     runs = e.shape[0]
     blocks = int(np.max(last)) // L + 1
     dense = min(blocks, prep.dense_blocks)
-    states = _block_states(lifted, e, dense + 1)           # (runs, D+1, n)
+    states = lifted.block_states(e, dense + 1)             # (runs, D+1, n)
     best = np.zeros((runs, k))
 
     def full(values_at, block_index):
@@ -924,8 +803,8 @@ def _free_maxima(prep, lifted, e, last, offsets):
     if dense == blocks:
         return best
     stride = prep.stride
-    coarse, supers, _ = _coarse_free(lifted, states[:, dense], blocks - dense,
-                                     stride)
+    coarse, supers, _ = lifted.coarse_free(states[:, dense], blocks - dense,
+                                           stride)
     cycles = (dense + np.arange(blocks - dense))[:, None] * L + \
         np.arange(0, L, stride)
     inside = cycles[None, :, :, None] <= last[:, None, None, :]
@@ -939,7 +818,7 @@ def _free_maxima(prep, lifted, e, last, offsets):
     near[:, :-1] |= near[:, 1:]
     run_index, block_index = np.nonzero(near)
     if run_index.size:
-        values = (_states_at(lifted, supers, run_index, block_index)
+        values = (lifted.states_at(supers, run_index, block_index)
                   @ lifted._obs_t).reshape(-1, L, k)
         cycles = (dense + block_index)[:, None] * L + np.arange(L)
         inside = cycles[:, :, None] <= last[run_index][:, None, :]

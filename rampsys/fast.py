@@ -41,6 +41,12 @@ __all__ = ["Lifted", "DEFAULT_BLOCK"]
 #: Cycles per block when `Lifted` is given none.
 DEFAULT_BLOCK = 128
 
+#: Blocks `Lifted.recursion` steps at once.
+STRIDE_BLOCKS = 4
+
+#: Blocks per superblock of `Lifted.coarse_free`.
+SUPER_BLOCKS = 8
+
 
 class Lifted:
     """A discrete-time state-space system prepared for block stepping.
@@ -178,8 +184,9 @@ class Lifted:
     def observe(self, C):
         """The same system seen through other output rows `C` (k x states).
 
-        For `free` and `tail_bound` only (no direct term: its `run` and
-        `response` are not defined). Shares the prepared matrices.
+        For the free response (`block_states`, `coarse_free`) and
+        `tail_bound` only (no direct term: its `run` and `response` are not
+        defined). Shares the prepared matrices.
         """
         C = np.atleast_2d(np.asarray(C, dtype=float)) * self._scale[None, :]
         k, L, n = C.shape[0], self.block, self.nstates
@@ -193,7 +200,7 @@ class Lifted:
         other._bound = None
         return other
 
-    def run(self, u, x0=None, *, outputs=True):
+    def run(self, u, x0=None):
         """Many runs of the same length at once, and the state each ends in.
 
         Parameters
@@ -202,13 +209,10 @@ class Lifted:
             Inputs, shape (runs, inputs, cycles).
         x0 : array_like, optional
             Initial states, shape (runs, states) (default 0).
-        outputs : bool, optional
-            Whether to compute the outputs (False: only the final states,
-            about a third of the work).
 
         Returns
         -------
-        y : ndarray or None
+        y : ndarray
             Outputs, shape (runs, outputs, cycles), as `response` gives
             for each run.
         x : ndarray
@@ -228,33 +232,15 @@ class Lifted:
             .reshape(runs, total, L * m)
         x = np.zeros((runs, n)) if x0 is None else \
             np.asarray(x0, dtype=float).reshape(runs, n) / self._scale
-        y = None
-        if not n:
-            if outputs:
-                y = (stacked @ self._toeplitz_t).reshape(runs, total, L, p) \
-                    .transpose(0, 3, 1, 2).reshape(runs, p, total * L)
-                y = y[:, :, :cycles]
-            return y, x
-        drive = stacked[:, :blocks] @ self._gamma_t     # (runs, blocks, n)
         states = np.empty((runs, total, n))
-        phi_t, low_t = self._phi.T, self._phi_low.T
-        if not outputs and blocks:
-            # Only the end: x_B = A^(LB) x0 + sum_b A^(L(B-1-b)) drive_b, a
-            # sum over the block powers, in chunks of at most 512 blocks.
-            stack = self._block_powers(512)
-            # [A^(511 L) ... A^0] side by side: one matrix product a chunk.
-            side = self._shared.get("side")
-            if side is None:
-                side = stack[511::-1].transpose(1, 0, 2).reshape(n, 512 * n)
-                self._shared["side"] = side = side.T.copy()
-            for first in range(0, blocks, 512):
-                count = min(512, blocks - first)
-                x = x @ stack[count].T + drive[:, first:first + count] \
-                    .reshape(runs, count * n) @ side[(512 - count) * n:]
-        for b in range(blocks if outputs else 0):
-            states[:, b] = x
-            x = x @ phi_t + (x @ low_t + drive[:, b])
-        if partial:
+        if n:
+            # block by block, the plain recursion (`recursion` regroups it)
+            drive = stacked[:, :blocks] @ self._gamma_t  # (runs, blocks, n)
+            phi_t, low_t = self._phi.T, self._phi_low.T
+            for b in range(blocks):
+                states[:, b] = x
+                x = x @ phi_t + (x @ low_t + drive[:, b])
+        if partial and n:
             # The last r cycles: x[r] = A^r x + sum_i A^(r-1-i) B u[i], the
             # sum being the block's input matrix with the inputs placed at
             # its last r cycles.
@@ -262,46 +248,140 @@ class Lifted:
             tail = np.zeros((runs, L * m))
             tail[:, (L - partial) * m:] = stacked[:, blocks, :partial * m]
             x = x @ self._powers[partial].T + tail @ self._gamma_t
-        if outputs:
-            y = stacked @ self._toeplitz_t + states @ self._obs_t
-            y = y.reshape(runs, total, L, p).transpose(0, 3, 1, 2).reshape(
-                runs, p, total * L)[:, :, :cycles]
+        y = stacked @ self._toeplitz_t
+        if n:
+            y += states @ self._obs_t
+        y = y.reshape(runs, total, L, p).transpose(0, 3, 1, 2).reshape(
+            runs, p, total * L)[:, :, :cycles]
         return y, x * self._scale
 
-    def free(self, x0, *, chunk=64, bound=False):
-        """The free response from states `x0`, chunk by chunk, without end.
+    def recursion(self, x0, drive):
+        """Balanced states at the starts of blocks 0 .. B - 1, and after the
+        last, of ``x_(b+1) = A^L x_b + drive_b`` (`drive` (runs, B, n) and
+        `x0` (runs, n) balanced: states divided by the balancing scale).
 
-        Yields ``(first, y, tail)`` for cycles ``first`` to ``first + chunk
-        * block - 1``: ``y`` of shape (runs, outputs, cycles) is
-        ``C A^k x0`` (no input); with ``bound=True``, ``tail`` (runs,
-        outputs) bounds ``|y|`` at every later cycle (`tail_bound`), so a
-        caller can stop once it is small enough (else None).
+        `STRIDE_BLOCKS` blocks per Python step (A^(S L) and the stride's
+        drive as sums of two doubles, so neither's rounding accumulates),
+        the blocks between filled in afterwards, all strides at once.
         """
-        L, p, n = self.block, self.noutputs, self.nstates
-        x0 = np.asarray(x0, dtype=float)
-        runs = x0.shape[0] if x0.ndim == 2 else 1
-        if not n:               # no states: nothing moves after the input
-            first = 0
-            while True:
-                yield first, np.zeros((runs, p, chunk * L)), \
-                    np.zeros((runs, p)) if bound else None
-                first += chunk * L
-        x = x0.reshape(runs, n) / self._scale
-        stack = self._block_powers(chunk)               # (chunk + 1, n, n)
-        first = 0
-        while True:
-            # The states at the chunk's block starts, A^(L b) x, at once.
-            states = (stack[:chunk].reshape(chunk * n, n) @ x.T).reshape(
-                chunk, n, runs).transpose(2, 0, 1)
-            x = x @ stack[chunk].T
-            y = (states @ self._obs_t).reshape(runs, chunk, L, p).transpose(
-                0, 3, 1, 2).reshape(runs, p, chunk * L)
-            yield first, y, self._tail(x) if bound else None
-            first += chunk * L
+        S = STRIDE_BLOCKS
+        runs, blocks, n = drive.shape
+        phi_t, low_t = self._phi.T, self._phi_low.T
+        high_t, lo_t = self.power_of_blocks(S)
+        strides = blocks // S
+        # The stride's drive: sum_j A^(L (S - 1 - j)) drive_(b + j).
+        strided = drive[:, :strides * S].reshape(runs, strides, S, n)
+        carried = strided[:, :, 0]
+        for j in range(1, S):
+            carried = carried @ phi_t + (carried @ low_t + strided[:, :, j])
+        states = np.empty((runs, blocks, n))
+        x = np.asarray(x0, dtype=float)
+        for m in range(strides):
+            states[:, m * S] = x
+            x = x @ high_t + (x @ lo_t + carried[:, m])
+        # The blocks inside each stride, from its first.
+        if strides:
+            within = states[:, :strides * S].reshape(runs, strides, S, n)
+            for j in range(1, S):
+                before = within[:, :, j - 1]
+                within[:, :, j] = before @ phi_t + (before @ low_t
+                                                    + strided[:, :, j - 1])
+        for b in range(strides * S, blocks):
+            states[:, b] = x
+            x = x @ phi_t + (x @ low_t + drive[:, b])
+        return states, x
+
+    def block_states(self, x0, blocks):
+        """Balanced states of the free response from states `x0` (runs, n,
+        unbalanced) at the starts of blocks 0 .. blocks - 1: one product
+        with the block powers (A^L)^b side by side, up to 512 blocks at a
+        time (formed as far as asked for)."""
+        x = np.asarray(x0, dtype=float) / self._scale
+        runs, n = x.shape
+        out = np.empty((runs, blocks, n))
+        width = min(512, blocks)
+        side = self._shared.get("powers_side")
+        if side is None or side.shape[1] < width * n:
+            stack = self._block_powers(width)
+            side = stack[:width].transpose(2, 0, 1).reshape(
+                n, width * n).copy()
+            self._shared["powers_side"] = side
+        for first in range(0, blocks, width):
+            count = min(width, blocks - first)
+            out[:, first:first + count] = (x @ side[:, :count * n]).reshape(
+                runs, count, n)
+            if first + count < blocks:
+                stack = self._block_powers(count)
+                x = x @ (self._phi @ stack[count - 1] + self._phi_low
+                         @ stack[count - 1]).T
+        return out
+
+    def coarse_free(self, x, blocks, stride):
+        """The free response from balanced states `x` (runs, n), every
+        `stride`-th cycle of `blocks` blocks: (samples (runs, blocks, L /
+        stride, outputs), the superblock states (runs, ceil(blocks / S), n)
+        for `states_at`, and the balanced state after ceil(blocks / S) S
+        blocks).
+
+        The state is carried superblock by superblock (S = `SUPER_BLOCKS`
+        blocks, A^(S L) as the sum of two doubles, so that its rounding
+        does not accumulate), and each superblock's samples are one product
+        with the observability rows of its S blocks: n^2 per S blocks
+        instead of per block.
+        """
+        S, L, n, k = SUPER_BLOCKS, self.block, self.nstates, self.noutputs
+        # Per object (`select` and `observe` copy an object's attributes,
+        # but not its rows: the cache is keyed by the rows it was formed
+        # from).
+        cache = self.__dict__.setdefault("_coarse", {})
+        if stride not in cache or cache[stride][0] is not self._obs_t:
+            stack = self._block_powers(S)
+            cols = [i * k + r for i in range(0, L, stride) for r in range(k)]
+            rows = self._obs_t[:, cols]
+            cache[stride] = (self._obs_t, np.concatenate(
+                [stack[j].T @ rows for j in range(S)], axis=1))
+        samples = cache[stride][1]
+        high_t, low_t = self.power_of_blocks(S)
+        runs = x.shape[0]
+        supers = -(-blocks // S)
+        states = np.empty((runs, supers, n))
+        for m in range(supers):
+            states[:, m] = x
+            x = x @ high_t + x @ low_t
+        values = (states @ samples).reshape(runs, supers * S, L // stride, k)
+        return values[:, :blocks], states, x
+
+    def states_at(self, supers, run_index, block_index):
+        """Balanced states of the given (run, block) pairs, from the
+        superblock states of `coarse_free`."""
+        stack = self._block_powers(SUPER_BLOCKS)
+        within = block_index % SUPER_BLOCKS
+        starts = supers[run_index, block_index // SUPER_BLOCKS]
+        out = np.empty_like(starts)
+        for j in np.unique(within):
+            pick = within == j
+            out[pick] = starts[pick] @ stack[j].T
+        return out
+
+    def power_of_blocks(self, count):
+        """A^(count L) as two doubles, transposed (high, low), from A^L's
+        two in extended precision: a step of `count` blocks whose rounding
+        does not accumulate. Shared by every output selection."""
+        key = ("block_power", count)
+        powers = self._shared.get(key)
+        if powers is None:
+            exact = np.eye(self.nstates, dtype=np.longdouble)
+            one = self._phi.astype(np.longdouble) + self._phi_low
+            for _ in range(count):
+                exact = one @ exact
+            high = exact.astype(float)
+            powers = self._shared[key] = (
+                high.T.copy(), (exact - high).astype(float).T.copy())
+        return powers
 
     def _block_powers(self, count):
         # (A^L)^b for b = 0 .. count, by the block recursion itself (A^L as
-        # two doubles), so a chunk of the free response needs no loop.
+        # two doubles), so a stretch of the free response needs no loop.
         stack = self._shared.get("block_powers")
         if stack is None or stack.shape[0] < count + 1:
             n = self.nstates

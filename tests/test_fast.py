@@ -197,10 +197,18 @@ def test_batched_runs_free_response_and_tail_bound():
         for k in range(101):
             x = A @ x + B * u[i, 0, k]
         assert np.allclose(x_end[i], x, rtol=0, atol=1e-12)
-    _, only_end = lifted.run(u, x0, outputs=False)
-    assert np.allclose(only_end, x_end, rtol=0, atol=1e-12)
-    first, free, tail = next(lifted.free(x_end, chunk=8, bound=True))
+    # The free response: its block states and its coarse samples, against
+    # the response with no input; the tail bound from 8 blocks on.
+    states = lifted.block_states(x_end, 9)
     ahead = lifted.response(np.zeros((1, 2000)), x_end[0])[0]
-    assert np.allclose(free[0, 0], ahead[:free.shape[2]], atol=1e-12)
-    later = np.max(np.abs(ahead[free.shape[2]:]))
+    free = (states[:, :8] @ lifted._obs_t).reshape(3, 8 * 16)
+    assert np.allclose(free[0], ahead[:8 * 16], atol=1e-12)
+    coarse, supers, _ = lifted.coarse_free(states[:, 0], 8, 4)
+    assert np.allclose(coarse[0, :, :, 0].ravel(), ahead[:8 * 16:4],
+                       atol=1e-12)
+    assert np.allclose(lifted.states_at(supers, np.array([0, 2]),
+                                        np.array([5, 7])),
+                       states[[0, 2], [5, 7]], rtol=0, atol=1e-12)
+    tail = lifted.tail_bound(states[:, 8] * lifted._scale)
+    later = np.max(np.abs(ahead[8 * 16:]))
     assert later <= tail[0, 0] <= 10 * later       # Q = 21: about sqrt(Q)
