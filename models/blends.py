@@ -36,6 +36,7 @@ import control as ct
 import numpy as np
 
 from . import foton, specs
+from .platforms import _gs13_rates, blend_filters
 
 __all__ = ["blend", "SHIPPED", "ShippedBlend", "foton_pair", "resample_error",
            "complementarity_error", "inertial_response", "DATA_FILE"]
@@ -60,8 +61,6 @@ class ShippedBlend:
         Its name in specs (``blend=NAME``).
     dofs : tuple of str
         The DOFs whose banks hold it.
-    fm_name : str
-        The name the file gives its filter modules.
     low_fms, high_fms : tuple of int
         The engaged filter modules of the ``_DISP`` and ``_INERT_HI`` banks.
     note : str
@@ -70,7 +69,6 @@ class ShippedBlend:
 
     name: str
     dofs: tuple
-    fm_name: str
     low_fms: tuple
     high_fms: tuple
     note: str
@@ -84,24 +82,25 @@ class ShippedBlend:
 #: The shipped LIGO blends (SUPERSENS1 of each DOF of the L1 HAM4 file).
 SHIPPED = {
     "102mHzv2": ShippedBlend(
-        "102mHzv2", ("X", "Y"), "102mHzv2", (1, 3), (1,),
+        "102mHzv2", ("X", "Y"), (1, 3), (1,),
         "L1 HAM4 X, Y SUPERSENS1: '102mHzv2' blend (DISP FM1 + FM3 "
         "'rolloff', INERT_HI FM1), the pair seibot's configuration "
         "(config/low_pass_filters.ini, high_pass_filters.ini) names for "
         "HAM4 Y; " + _SOURCE),
     "250mHz": ShippedBlend(
-        "250mHz", ("Z", "RZ"), "250", (1,), (1,),
+        "250mHz", ("Z", "RZ"), (1,), (1,),
         "L1 HAM4 Z, RZ SUPERSENS1: the '250' blend (DISP FM1, INERT_HI FM1); "
         + _SOURCE),
     "400mHz": ShippedBlend(
-        "400mHz", ("RX", "RY"), "400", (1,), (1,),
+        "400mHz", ("RX", "RY"), (1,), (1,),
         "L1 HAM4 RX, RY SUPERSENS1: the '400' blend (DISP FM1, INERT_HI "
         "FM1; RX's further FM2s, a notch and an improper 'Unknown' of gain "
         "-4981, are left out: with them the pair is far from "
         "complementary); " + _SOURCE),
 }
 
-ANALYTIC = ("complementary", "cps-only")
+#: The analytic blends (continuous time, no file).
+ANALYTIC = specs.ANALYTIC_BLENDS
 
 
 @lru_cache(maxsize=8)
@@ -166,16 +165,14 @@ def _locate(values):
 
 
 def _banks(values):
-    """((low bank, fms), (high bank, fms)) of a file blend."""
-    path, (low, low_fms), (high, high_fms), _ = _locate(values)
+    """((low bank, fms), (high bank, fms), label) of a file blend.
+
+    An engaged FM the bank does not have is an error (`FotonBank.system`
+    says which FMs it has), for a shipped blend and a user's alike.
+    """
+    path, (low, low_fms), (high, high_fms), label = _locate(values)
     data = read_cached(path)
-    low_bank, high_bank = data[low], data[high]
-    # FMs the bank does not have are dropped for a shipped blend (RY has
-    # FM1 only); a user's explicit list must exist.
-    if values["blend"] != "foton":
-        low_fms = tuple(n for n in low_fms if not low_bank[n].empty)
-        high_fms = tuple(n for n in high_fms if not high_bank[n].empty)
-    return (low_bank, low_fms), (high_bank, high_fms)
+    return (data[low], low_fms), (data[high], high_fms), label
 
 
 def foton_pair(values):
@@ -184,16 +181,15 @@ def foton_pair(values):
     L acts on the CPS (input ``cps``), H' on the GS-13 reading (input
     ``inertial``); both at dt = 1 / rate (the file's, or ``values["rate"]``).
     """
-    path, _, _, label = _locate(values)
-    data = read_cached(path)
-    (low_bank, low_fms), (high_bank, high_fms) = _banks(values)
-    rate = values.get("rate") or data.rate
+    (low_bank, low_fms), (high_bank, high_fms), label = _banks(values)
+    # A bank's rate is its file's.
+    rate = values.get("rate") or low_bank.rate
     L = low_bank.system(low_fms, rate=rate, name="L")
     H = high_bank.system(high_fms, rate=rate, name="H_bank")
     L = _renamed(L, "cps", "L")
     H = _renamed(H, "inertial", "H")
-    if rate != data.rate:
-        label += f", resampled from {data.rate} to {rate} Hz"
+    if rate != low_bank.rate:
+        label += f", resampled from {low_bank.rate} to {rate} Hz"
     return L, H, rate, label
 
 
@@ -216,7 +212,7 @@ def resample_error(spec=None, /, **params):
     values = _values(spec, params)
     if values["blend"] in ANALYTIC or not values.get("rate"):
         return 0.0
-    banks = _banks(values)
+    *banks, _ = _banks(values)
     return max(bank.resample_error(fms, values["rate"])
                for bank, fms in banks)
 
@@ -237,8 +233,8 @@ def inertial_response(f, f_gs, q_gs):
     velocity above the geophone's resonance.
     """
     s = 2j * math.pi * np.asarray(f, dtype=float)
-    w = 2 * math.pi * f_gs
-    return s ** 3 / (s ** 2 + w / q_gs * s + w ** 2)
+    w, a = _gs13_rates(f_gs, q_gs)
+    return s ** 3 / (s ** 2 + a * s + w ** 2)
 
 
 def _evaluate(sys, f):
@@ -277,6 +273,12 @@ def complementarity_error(spec=None, /, *, f_min=1e-3, f_max=None,
     """
     values = _values(spec, params)
     low, high, rate = _pair(values)
+    return _complementarity(low, high, rate, values, f_min, f_max, points)
+
+
+def _complementarity(low, high, rate, values, f_min=1e-3, f_max=None,
+                     points=400):
+    """`complementarity_error` of a pair `_pair` gave for `values`."""
     f_max = f_max if f_max is not None else (rate / 8 if rate else 100.0)
     f = np.logspace(math.log10(f_min), math.log10(f_max), points)
     total = _evaluate(low, f) + _evaluate(high, f) * (
@@ -295,7 +297,6 @@ def _values(spec, params):
 def _pair(values):
     """(L, H-on-displacement or H', rate): rate None for an analytic pair
     (H already on displacement), else H' on the GS-13 reading."""
-    from .platforms import blend_filters
     if values["blend"] == "cps-only":
         one = ct.ss([], [], [], [[1.0]], inputs=["cps"], outputs=["L"],
                     name="L")
@@ -355,8 +356,7 @@ def blend(spec=None, /, **params):
     values = _values(spec, params)
     low, high, rate = _pair(values)
     if rate is None:
-        return low, ct.ss(high.A, high.B, high.C, high.D, inputs=["table"],
-                          outputs=["H"], states=high.state_labels, name="H")
+        return low, _renamed(high, "table", "H")
     return low, _on_displacement(high, values["f_gs"], values["q_gs"], rate)
 
 
@@ -369,9 +369,9 @@ def _on_displacement(bank, f_gs, q_gs, rate):
     DC exactly (a ZOH would not: its half-sample lag would dominate the
     tiny low-frequency reading).
     """
-    w = 2 * math.pi * f_gs
-    geophone = ct.ss([[0.0, 1.0], [-w ** 2, -w / q_gs]], [[0.0], [1.0]],
-                     [[-w ** 2, -w / q_gs]], [[1.0]])
+    w, a = _gs13_rates(f_gs, q_gs)
+    geophone = ct.ss([[0.0, 1.0], [-w ** 2, -a]], [[0.0], [1.0]],
+                     [[-w ** 2, -a]], [[1.0]])
     dt = 1.0 / rate
     geophone = geophone.sample(dt, method="tustin")
     geophone = ct.ss(geophone.A, geophone.B, geophone.C, geophone.D, dt,
@@ -383,8 +383,7 @@ def _on_displacement(bank, f_gs, q_gs, rate):
                  name="diff")
     h = ct.interconnect([diff, geophone, bank], inplist=["table"],
                         outlist=["H"], dt=dt)
-    return ct.ss(h.A, h.B, h.C, h.D, dt, inputs=["table"], outputs=["H"],
-                 states=h.state_labels, name="H")
+    return _renamed(h, "table", "H")
 
 
 def describe_choices():
@@ -402,11 +401,11 @@ def describe_choices():
                      f"{b.note}")
         for dof in b.dofs:
             values = _values(f"ham-isi:dof={dof},blend={name}", {})
-            L, _, rate, label = foton_pair(values)
+            L, H, rate, label = foton_pair(values)
             f = np.logspace(-3, math.log10(rate / 8), 600)
             gain = np.abs(_evaluate(L, f))
             i = int(np.argmax(gain))
-            err = complementarity_error(f"ham-isi:dof={dof},blend={name}")
+            err = _complementarity(L, H, rate, values)
             lines.append(f"  {'':<14}   {dof}: {label}; |L| peaks at "
                          f"{gain[i]:.3g} at {f[i]:.3g} Hz; max |L + H - 1| "
                          f"= {err:.3g} (0.001 Hz to {rate / 8:g} Hz)")

@@ -168,6 +168,14 @@ class FotonBank:
             out.append(fm)
         return out
 
+    def _stacked(self, fms):
+        """(sections, gain): the engaged modules' rows stacked, gains
+        multiplied (`system` and `resample_error` start from these)."""
+        engaged = self._engaged(fms)
+        rows = [fm.sections for fm in engaged]
+        gain = math.prod(fm.gain for fm in engaged)
+        return (np.vstack(rows) if rows else np.zeros((0, 4))), gain
+
     def response(self, f, fms=()):
         """Frequency response of the engaged modules at `f` (Hz), complex.
 
@@ -219,9 +227,7 @@ class FotonBank:
         >>> sys.dt == 1 / 4096, sys.input_labels, sys.output_labels
         (True, ['in'], ['out'])
         """
-        sections = [fm.sections for fm in self._engaged(fms)]
-        gain = math.prod(fm.gain for fm in self._engaged(fms))
-        rows = np.vstack(sections) if sections else np.zeros((0, 4))
+        rows, gain = self._stacked(fms)
         name = self.module if name is None else name
         if rate is None or int(rate) == self.rate:
             return cascade(rows, gain, self.rate, name=name)
@@ -236,9 +242,7 @@ class FotonBank:
         """
         if rate is None or int(rate) == self.rate:
             return 0.0
-        sections = [fm.sections for fm in self._engaged(fms)]
-        gain = math.prod(fm.gain for fm in self._engaged(fms))
-        rows = np.vstack(sections) if sections else np.zeros((0, 4))
+        rows, gain = self._stacked(fms)
         return resample(rows, gain, self.rate, int(rate))[2]
 
 
@@ -569,9 +573,9 @@ def resample(sections, gain, rate_from, rate_to):
     f = np.logspace(-3, math.log10(top), 300)
     old = gain * _e_response(erows, f, rate_from)
     i = int(np.argmax(np.abs(old)))
-    ratio = old[i] / _e_response(moved, f[i:i + 1], rate_to)[0]
-    new_gain = float(np.real(ratio))
-    new = new_gain * _e_response(moved, f, rate_to)
+    moved_response = _e_response(moved, f, rate_to)
+    new_gain = float(np.real(old[i] / moved_response[i]))
+    new = new_gain * moved_response
     scale = np.maximum(np.abs(old), 1e-300)
     return moved, new_gain, float(np.max(np.abs(new - old) / scale))
 

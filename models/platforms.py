@@ -267,7 +267,7 @@ def isolation_loop(spec=None, /, *, full=False, **params):
     if "/" in values["dof"]:
         raise ValueError(f"isolation_loop needs one DOF; dof={values['dof']!r}"
                          " is a pair: give dof=X, RY, ...")
-    if full and values["blend"] not in ("complementary", "cps-only"):
+    if full and values["blend"] not in specs.ANALYTIC_BLENDS:
         raise ValueError(
             f"isolation_loop(full=True) closes the analytic blends' sensor "
             f"loop; blend {values['blend']!r} comes from a foton file "
@@ -352,14 +352,15 @@ def _ideal(*, name):
 
 def _ham_isi(*, name, inertial_input=None, **values):
     """ham-isi; `inertial_input` names an extra input (see `_gs13_input`)."""
-    values = loop_values(values)
-    if values["blend"] not in ("complementary", "cps-only"):
+    if values["blend"] not in specs.ANALYTIC_BLENDS:
         # A LIGO (foton) blend: the loop closes through both sensors, so an
-        # extra GS-13 input needs no sensor path.
+        # extra GS-13 input needs no sensor path. foton_pair reads the
+        # blend's keys (file, low, high, rate), which loop_values drops.
         from .blends import foton_pair
         low, high, _, _ = foton_pair(values)
         return _ham_isi_wired(name=name, pair=(low, high),
                               inertial_input=inertial_input, **values)
+    values = loop_values(values)
     blocks = _loop_blocks(**values)
     inputs = _INPUTS + ([inertial_input] if inertial_input else [])
     blocks["gs13"] = _gs13_input(blocks["gs13"], inertial_input)
@@ -380,9 +381,11 @@ def _ham_isi(*, name, inertial_input=None, **values):
 
 
 #: Keys of the ham-isi preset that are not the loop's (sensor readout,
-#: the coupling of a pair); `loop_values` drops them.
+#: the coupling of a pair, a foton blend's file, banks and rate: only
+#: `foton_pair` reads those, the loop gets the built pair); `loop_values`
+#: drops them.
 _NOT_LOOP = ("gs13_gain", "gs13_threshold", "wd_saturations", "tilt",
-             "tilt_blend", "h")
+             "tilt_blend", "h", "file", "low", "high", "rate")
 
 
 def loop_values(values):
@@ -454,14 +457,12 @@ def _ham_isi_wired(*, name, pair, inertial_input=None, **values):
     values = loop_values(values)
     blocks = _loop_blocks(**values)
     extra = [inertial_input] if inertial_input else []
-    cont = ct.interconnect(
-        [blocks["controller"], blocks["actuator"],
-         _plant(blocks["table"], tracking=False),
-         _gs13_input(blocks["gs13"], inertial_input)],
-        inplist=["error", "ground"] + extra, outlist=_OUTPUTS)
-    cont_states = (blocks["controller"].state_labels
-                   + blocks["actuator"].state_labels
-                   + ["table_x", "table_p"] + blocks["gs13"].state_labels)
+    parts = [blocks["controller"], blocks["actuator"],
+             _plant(blocks["table"], tracking=False),
+             _gs13_input(blocks["gs13"], inertial_input)]
+    cont = ct.interconnect(parts, inplist=["error", "ground"] + extra,
+                           outlist=_OUTPUTS)
+    cont_states = [s for b in parts for s in b.state_labels]
     cont = ct.ss(cont.A, cont.B, cont.C, cont.D,
                  inputs=["error", "ground"] + extra, outputs=_OUTPUTS,
                  states=cont_states, name="loop")
@@ -521,8 +522,7 @@ def _gs13_rates(f_gs, q_gs):
 
 
 def _loop_blocks(*, dof, f0, q, mass, f_act, f_gs, q_gs, blend, f_blend,
-                 blend_order, ugf, pm, file=None, low=None, high=None,
-                 rate=None):
+                 blend_order, ugf, pm):
     """Actuator, controller and GS-13 of one HAM-ISI DOF, named for wiring.
 
     Also the table's parameters for `_plant`, ``"table": (w0, c, mass,
@@ -666,8 +666,7 @@ def _cascade(f_blend, order):
 
 
 def _sensor_blend(*, dof, f0, q, mass, f_act, f_gs, q_gs, blend, f_blend,
-                  blend_order, ugf, pm, file=None, low=None, high=None,
-                 rate=None):
+                  blend_order, ugf, pm):
     """The super-sensor as wired: error = L (cps - bias) + H' inertial.
 
     In modal form, with the cancelling residues described in the module

@@ -49,6 +49,9 @@ _DOFS = ("X", "Y", "Z", "RX", "RY", "RZ")
 #: The tilt-horizontal pairs, each one MIMO platform (`rampsys.models.tilt`),
 #: spelled horizontal first or tilt first.
 PAIRS = ("X/RY", "Y/RX", "RY/X", "RX/Y")
+#: The ham-isi blends that are analytic (continuous time, no foton file);
+#: `rampsys.models.blends.ANALYTIC` is this tuple.
+ANALYTIC_BLENDS = ("complementary", "cps-only")
 
 
 @dataclass(frozen=True)
@@ -196,8 +199,7 @@ def _check_ham_isi(kind, name, values):
         raise ValueError(
             f"{kind} {name!r}: {', '.join(given)} only go with blend=foton; "
             f"blend is {values['blend']!r}")
-    if values["rate"] is not None and values["blend"] in ("complementary",
-                                                          "cps-only"):
+    if values["rate"] is not None and values["blend"] in ANALYTIC_BLENDS:
         raise ValueError(
             f"{kind} {name!r}: rate sets the rate of a blend from a foton "
             f"file; blend {values['blend']!r} is analytic (continuous)")

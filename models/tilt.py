@@ -158,7 +158,7 @@ def pair(values, *, name="platform"):
     if dt:
         blocks = {d: b if b.isdtime(strict=True) else
                   sample(b, int(round(1 / dt))) for d, b in blocks.items()}
-    s_g = PAIRS[horizontal][1]
+    s_g = tilt_sign(horizontal)
     g = specs.STANDARD_GRAVITY
     h = values["h"]
     syslist = [blocks[d] for d in order]
