@@ -14,8 +14,8 @@ import control as ct
 import numpy as np
 
 from . import models
-from .models.specs import _split_spec
 from .fast import Lifted
+from .models.specs import _split_spec
 from .models.specs import (PAYLOAD_INPUTS, PAYLOAD_OUTPUTS, PLATFORM_INPUTS,
                            PLATFORM_OUTPUTS)
 from .ramp import check_channels, check_rate, ramp_block
@@ -191,9 +191,8 @@ class Chain:
         channel whose platform spec names its degree of freedom, that."""
         spec = self.platform_spec[0] if self.channels == 1 else None
         if isinstance(spec, str):
-            from .models import describe
             try:
-                dof = describe(spec, kind="platform")[1].get("dof")
+                dof = models.describe(spec, kind="platform")[1].get("dof")
             except ValueError:
                 dof = None
             if dof:
@@ -253,9 +252,8 @@ class Chain:
         for i in range(n):
             g, j = self.group_of(i)
             p, k = self.platforms[g], len(self.groups[g])
-            at.append((p, (lambda base, j=j, k=k: base if k == 1
-                           else f"{base}[{j}]"),
-                       _payload_feeds(p, k)[j]))
+            at.append((p, (lambda base, j=j, k=k: signal_name(
+                base, None if k == 1 else j)), _payload_feeds(p, k)[j]))
         for i, (p, local, feed) in enumerate(at):
             q = self.payloads[i]
             connections += [[f"{p.name}.{local('bias')}", f"ramp.{value[i]}"],
@@ -412,7 +410,7 @@ def _payload_feeds(platform, k):
     ``point[j]`` (the suspension point) where the platform has it, else
     ``table`` (``table[j]``).
     """
-    names = _names(["point"], k) if k > 1 else ["point"]
+    names = _names(["point"], k)
     if all(s in platform.output_labels for s in names):
         return names
     return _names(["table"], k)

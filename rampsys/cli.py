@@ -101,17 +101,18 @@ def _simulate(args):
               channels=channels, shape=args.shape)
     step = args.step
     if args.channel is not None:        # the step on that channel alone
-        if args.channel not in c.channel_names + c.labels:
+        try:
+            index = c.channel_index(args.channel)
+        except ValueError:
             raise ValueError(f"--channel must be one of "
                              f"{', '.join(c.channel_names)}; got "
-                             f"{args.channel!r}")
-        index = c.channel_index(args.channel)
+                             f"{args.channel!r}") from None
         step = [args.step if i == index else 0.0 for i in range(c.channels)]
     sim = c.simulate(step=step, ramp_time=args.ramp_time,
                      start=args.start, at=args.at, duration=args.duration,
                      method=args.method, max_memory=max_memory,
                      progress=None if args.quiet else _progress)
-    plot = None if args.no_plot else args.plot
+    plot = next(iter(_figure_paths(args)), None)
     # The results first: a figure that fails to write loses nothing.
     if args.json:
         print(json.dumps(sim.to_dict() | {"wall_time": sim.wall_time,
@@ -234,7 +235,7 @@ def _compare_retarget(args):
     result = compare_retarget(c, args.step, ramp_time, to=args.retarget_to,
                               fractions=[p / 100 for p in args.retarget_at],
                               shapes=smooth or shapes)
-    plot = None if args.no_plot else args.plot
+    plot = next(iter(_figure_paths(args)), None)
     if args.json:
         print(json.dumps({"platform": c.platform_spec[0],
                           "payload": c.payload_spec[0], "rate": c.rate}
@@ -291,7 +292,7 @@ def _compare(args):
                          args.freq_uncertainty / 100, metric=args.metric,
                          method=args.method, progress=progress.update
                          if progress.shown else None, **limit)
-    plots = [] if args.no_plot else _compare_paths(args.plot)
+    plots = _figure_paths(args)
     # The results first: a figure that fails to write loses nothing.
     if args.json:
         i = result.channel
@@ -402,15 +403,20 @@ def _check_figure_path(path):
                          f"denied)")
 
 
-def _check_outputs(args):
-    """Every file the command will write, checked before it starts."""
+def _figure_paths(args):
+    """The figures the command writes: none (no --plot, or --no-plot), its
+    --plot file, or compare's two."""
     plot = getattr(args, "plot", None)
     if plot is None or getattr(args, "no_plot", False):
-        return
+        return []
     two = args.command == "compare" and getattr(args, "retarget_at",
                                                   None) is None
-    paths = _compare_paths(plot) if two else [plot]
-    for path in paths:
+    return _compare_paths(plot) if two else [plot]
+
+
+def _check_outputs(args):
+    """Every file the command will write, checked before it starts."""
+    for path in _figure_paths(args):
         _check_figure_path(path)
 
 

@@ -24,13 +24,18 @@ import numpy as np
 
 from . import models
 from .models import sensors
+from .models.specs import _split_spec
 # The longest ramp the front end makes, s (RAMP_P5 clamps to 100 s).
-from .ramp import RAMP_TIME_MAX as MAX_RAMP_TIME
+from .ramp import RAMP_TIME_MAX
 from .shapes import SHAPES
 
+#: The ADC's last code: the default saturation threshold (a design
+#: choice; the per-sensor thresholds are not public).
+_LAST_CODE = sensors.ADC_RANGE - 1
+
 __all__ = ["Reading", "InRange", "gs13_counts", "readings",
-           "metric_rows", "peak_fields", "line", "shortest_in_range", "METRIC_FIELDS",
-           "MAX_RAMP_TIME"]
+           "metric_rows", "peak_fields", "line", "shortest_in_range",
+           "METRIC_FIELDS"]
 
 #: The fields `metric_rows` fills in `rampsys.Metrics`, in its order.
 METRIC_FIELDS = ("peak_gs13_counts", "gs13_range_fraction",
@@ -73,7 +78,7 @@ class Reading:
     saturation_time: Optional[float]
     saturated_samples: int
     trip_time: Optional[float]
-    threshold_counts: float = sensors.ADC_RANGE - 1
+    threshold_counts: float = _LAST_CODE
     watchdog_saturations: int = sensors.WATCHDOG_SATURATIONS
 
     @property
@@ -132,7 +137,7 @@ def _readout(spec, dof):
         return None
     threshold = values["gs13_threshold"] * sensors.ADC_RANGE
     # At the full range, a sample saturates at the ADC's last code.
-    threshold = min(threshold, sensors.ADC_RANGE - 1)
+    threshold = min(threshold, _LAST_CODE)
     return values["gs13_gain"], threshold, values["wd_saturations"]
 
 
@@ -146,6 +151,11 @@ def gs13_counts(inertial, gain):
     3003
     """
     return np.asarray(inertial, dtype=float) * sensors.counts_per_mps(gain)
+
+
+def _peak_counts(peak_inertial, gain):
+    """|counts| of a peak reading (m/s) at `gain`."""
+    return abs(float(gs13_counts(peak_inertial, gain)))
 
 
 def _reading(label, counts, readout, t):
@@ -214,7 +224,7 @@ def peak_fields(chain, channel, peak_inertial):
     if readout is None:
         return dict.fromkeys(METRIC_FIELDS)
     gain, threshold, _ = readout
-    peak = float(abs(gs13_counts(peak_inertial, gain)))
+    peak = _peak_counts(peak_inertial, gain)
     if peak >= threshold:
         return None
     return dict(zip(METRIC_FIELDS, (peak, peak / sensors.ADC_RANGE, None,
@@ -262,7 +272,7 @@ def line(reading):
 # --- the shortest ramp time that keeps the GS-13s within range ---------------
 
 #: Ramp times tried first, s; the answer is then refined between two of them.
-_GRID = (0.0, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0)
+_GRID = (0.0, 0.5, 1.0, 2.0, 5.0, 10.0, 20.0, 50.0, RAMP_TIME_MAX)
 
 
 @dataclass(frozen=True)
@@ -316,8 +326,8 @@ class InRange:
                 text += (f" (a step peaks at {100 * self.fraction_at_step:.2g}"
                          f" % of the range)")
             return text
-        text = (f"no ramp time up to {MAX_RAMP_TIME:g} s stays within range "
-                f"({self.fraction_at_max:.2g} x range at {MAX_RAMP_TIME:g} s)")
+        text = (f"no ramp time up to {RAMP_TIME_MAX:g} s stays within range "
+                f"({self.fraction_at_max:.2g} x range at {RAMP_TIME_MAX:g} s)")
         if self.low_gain is not None:
             text += f"; at low gain from {self.low_gain:.3g} s"
         fits = [k for k, f in self.alternatives.items() if f < 1]
@@ -401,7 +411,7 @@ def shortest_in_range(chain, step, *, shape=None, at=1.0, start=0.0,
             from . import family
             rows = family.rows(chain, chain.shape, step, ramp_times, at=at,
                                start=start, settle=settle)
-            peaks = [abs(float(gs13_counts(r["peak_inertial"], readout[0])))
+            peaks = [_peak_counts(r["peak_inertial"], readout[0])
                      for r in rows]
             return [p / readout[1] for p in peaks]
 
@@ -441,7 +451,7 @@ def shortest_in_range(chain, step, *, shape=None, at=1.0, start=0.0,
     if found is None:
         alternatives = _other_blends(chain, step, blends, at=at, start=start,
                                      settle=settle)
-    return InRange(ramp_time=found, fraction_at_max=fraction(MAX_RAMP_TIME),
+    return InRange(ramp_time=found, fraction_at_max=fraction(RAMP_TIME_MAX),
                    low_gain=low, alternatives=alternatives,
                    evaluations=len(cache) + len(alternatives),
                    fraction_at_step=fraction(0.0))
@@ -462,11 +472,12 @@ def _other_blends(chain, step, blends, *, at, start, settle):
     if blends is None:
         blends = ("102mHzv2", "complementary", "cps-only")
     out = {}
-    head, _, tail = spec.partition(":")
     # The spec without its blend (and, for several channels, its dof).
-    keep = [item for item in tail.split(",") if item.strip() and
-            item.split("=")[0].strip() not in ("blend", "tilt_blend", "dof")
-            or (chain.channels == 1 and item.split("=")[0].strip() == "dof")]
+    head, pairs = _split_spec(spec, "platform")
+    dropped = ("blend", "tilt_blend") + (("dof",) if chain.channels > 1
+                                         else ())
+    keep = [f"{key}={value}" for key, value in pairs.items()
+            if key not in dropped]
     for blend in blends:
         if blend == values["blend"]:
             continue
@@ -479,9 +490,9 @@ def _other_blends(chain, step, blends, *, at, start, settle):
             continue                    # not offered for this DOF or rate
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", UserWarning)
-            sim = c.simulate(step=step, ramp_time=MAX_RAMP_TIME, at=at,
+            sim = c.simulate(step=step, ramp_time=RAMP_TIME_MAX, at=at,
                              start=start,
-                             duration=at + MAX_RAMP_TIME + settle)
+                             duration=at + RAMP_TIME_MAX + settle)
         worst = _worst_fraction(sim)
         if worst is not None:
             out[f"blend={blend}"] = worst

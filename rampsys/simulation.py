@@ -31,7 +31,7 @@ from .checks import is_real
 from .ramp import ramp_signal
 from .saturation import METRIC_FIELDS, line, metric_rows, readings
 from .schedule import schedule as make_schedule
-from .signals import ramp_starts
+from .signals import ramp_starts, signal_name
 
 __all__ = ["Metrics", "ChannelMetrics", "Simulation", "simulate", "METHODS",
            "memory_needed", "check_memory", "physical_memory",
@@ -177,11 +177,6 @@ ChannelMetrics = namedtuple(
     "ChannelMetrics", [f.name for f in dataclasses.fields(Metrics)])
 
 
-#: Metric kinds of the GS-13 readout (`rampsys.saturation`): the summary
-#: says them in one plain line per sensor instead of a row each.
-_SENSOR_KINDS = ("counts", "fraction", "event")
-
-
 def unit_of(kind, unit, inertial_unit):
     """The unit of a metric of `kind` on a channel whose positions are in
     `unit` ("m" or "rad") and whose inertial sensor reads `inertial_unit`."""
@@ -217,9 +212,9 @@ class Simulation:
     """
 
     def __init__(self, response, metrics, chain, schedule, method, wall_time,
-                 final_optic, gs13=None):
+                 final_optic, gs13):
         self.response = response
-        self.gs13 = gs13 if gs13 is not None else [None] * chain.channels
+        self.gs13 = gs13
         self.final_optic = final_optic
         self.metrics = metrics
         self.chain = chain
@@ -291,7 +286,7 @@ class Simulation:
             lines.append(f"  lowest payload mode       {c.lowest_mode:.4g} Hz "
                          f"(period {1 / c.lowest_mode:.4g} s)")
         for name, kind, label in m.fields():
-            if kind in _SENSOR_KINDS:        # said in the GS-13 lines below
+            if name in METRIC_FIELDS:       # said in the GS-13 lines below
                 continue
             texts = []
             for i, value in enumerate(getattr(m, name).tolist()):
@@ -311,9 +306,7 @@ class Simulation:
 
 
 def _choose_method(method, chain, stacklevel):
-    if method not in METHODS:
-        raise ValueError(f"method must be one of {', '.join(METHODS)}; got "
-                         f"{method!r}")
+    # (`method` is checked by `_simulate`, its one caller)
     if method == "reference":
         return method
     error = chain.fast_error
@@ -404,11 +397,11 @@ def final_optic(chain, final):
                                   chain.groups):
         k = len(members)
         gain = gain.reshape(lin.noutputs, k)
+        held = np.asarray(final, dtype=float)[list(members)]
         for j, i in enumerate(members):
-            row = lin.output_labels.index("optic" if k == 1
-                                          else f"optic[{j}]")
-            out[i] = gain[row] @ np.asarray(final, dtype=float)[
-                list(members)]
+            row = lin.output_labels.index(
+                signal_name("optic", None if k == 1 else j))
+            out[i] = gain[row] @ held
     return out
 
 
@@ -421,6 +414,7 @@ def _metrics(chain, t, outputs, labels, desired, final_optic):
     names = [name for name, _, _ in Metrics.fields()]
     columns = {name: np.empty(n, dtype=bool if name == "complete" else float)
                for name in names}
+    sensor_rows = metric_rows(gs13)
     for i in range(n):
         table = get[chain.signal("table", i)]
         optic = get[chain.signal("optic", i)]
@@ -443,7 +437,7 @@ def _metrics(chain, t, outputs, labels, desired, final_optic):
             "peak_inertial": np.max(np.abs(get[chain.signal("inertial", i)])),
             "complete": complete,
         }
-        row.update(zip(METRIC_FIELDS, metric_rows(gs13)[i]))
+        row.update(zip(METRIC_FIELDS, sensor_rows[i]))
         for name in names:
             columns[name][i] = row[name]
     return Metrics(**columns), gs13

@@ -121,6 +121,10 @@ def test_shortest_ramp_time_within_range():
         # are a tenth, so the answer is the one above, exactly.
         none = shortest_in_range(c, [0.0, 4e-3], settle=5.0)
     assert none.ramp_time is None and none.fraction_at_max > 1
+    # Other blends tried at 100 s on the same pair (the spec rebuilt without
+    # its blend and dof): cps-only is offered at 256 Hz.
+    assert "blend=cps-only" in none.alternatives
+    assert set(none.alternatives) <= {"blend=102mHzv2", "blend=cps-only"}
     assert none.low_gain == found.ramp_time
     assert "no ramp time up to 100 s" in none.text()
     assert f"at low gain from {found.ramp_time:.3g} s" in none.text()
