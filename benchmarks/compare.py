@@ -33,7 +33,7 @@ from timing import print_table, time_pair  # noqa: E402
 
 import rampsys  # noqa: E402
 from rampsys import family  # noqa: E402
-from rampsys.comparison import _search  # noqa: E402
+from rampsys.comparison import _search, _settle  # noqa: E402
 
 STEP = 1e-5
 SWEEP = list(np.linspace(1, 20, 20))
@@ -68,7 +68,7 @@ def main():
                 _search(chain, shape, STEP, 0.01 * STEP, "residual_swing",
                         1.0, 0.0, settle, method)
 
-    settle = max(10.0, 10.0 / chain.lowest_mode)
+    settle = _settle(chain, None)     # compare's default settling time
     search("fast")                     # warm the chain's prepared matrices
     a = statistics.median(_once(lambda: search("fast")) for _ in range(3))
     b = _once(lambda: search("simulate"))

@@ -24,7 +24,9 @@ import numpy as np  # noqa: E402
 
 import rampsys  # noqa: E402
 from rampsys.models import blend  # noqa: E402
-from rampsys.models.blends import (SHIPPED,  # noqa: E402
+# _evaluate: a filter's frequency response as the blend module computes it
+# (a discrete bank on the unit circle), so the plot is not a second copy.
+from rampsys.models.blends import (SHIPPED, _evaluate,  # noqa: E402
                                    complementarity_error)
 
 STEP, RAMP, AT = 10e-6, 5.0, 1.0
@@ -38,12 +40,6 @@ def cases():
     out += [("complementary (X)", "ham-isi:dof=X,blend=complementary"),
             ("cps-only (X)", "ham-isi:dof=X,blend=cps-only")]
     return out
-
-
-def response(sys, f):
-    if sys.isdtime(strict=True):
-        return np.asarray(sys(np.exp(2j * np.pi * f * sys.dt))).ravel()
-    return np.asarray(sys(2j * np.pi * f)).ravel()
 
 
 def figures(sim):
@@ -73,9 +69,9 @@ def main(argv=None):
     for k, (label, spec) in enumerate(cases()):
         color = f"C{k}"
         low, high = blend(spec)
-        ax_f.loglog(f, np.abs(response(low, f)), color=color,
+        ax_f.loglog(f, np.abs(_evaluate(low, f)), color=color,
                     label=f"{label} |L|")
-        h = np.abs(response(high, f))
+        h = np.abs(_evaluate(high, f))
         ax_f.loglog(f[h > 0], h[h > 0], color=color, ls="--")
         chain = rampsys.chain(spec, "hsts", rate=4096)
         sim = chain.simulate(step=STEP, ramp_time=RAMP, at=AT,

@@ -28,8 +28,9 @@ name (``name="RAMP_P7_X,RAMP_P7_RY"``), each with its own statics.
 
 import re
 
-from .ramp import RAMP_TIME_MAX, RAMP_TIME_MIN, check_rate, ramp_form
-from .shapes import SHAPES
+from .ramp import (CARRIED, RAMP_TIME_MAX, RAMP_TIME_MIN, check_rate,
+                   ramp_form)
+from .shapes import get_shape
 
 __all__ = ["export_c", "check_names", "C_KEYWORDS"]
 
@@ -140,10 +141,9 @@ def _header(form, shape, names, rate, command, version):
         "smooth": f"smooth: a change of the desired value mid-ramp starts, "
                   f"over the new ramp's N cycles, the polynomial that meets "
                   f"the previous output with its first {form.carry} "
-                  f"derivatives (velocity, acceleration"
-                  f"{', jerk' if form.carry > 2 else ''}) and reaches the "
-                  f"target at rest: the shape from the previous output to "
-                  f"the target plus Hermite polynomials of degree "
+                  f"derivatives ({', '.join(CARRIED[:form.carry])}) and "
+                  f"reaches the target at rest: the shape from the previous "
+                  f"output to the target plus Hermite polynomials of degree "
                   f"{2 * form.carry + 1} that carry those derivatives to zero "
                   f"by the ramp's end. From rest (holding) it is exactly the "
                   f"plain shape.",
@@ -258,8 +258,8 @@ def _function(form, name):
         add("        double Tramp, Xdiff, Lead, Power, tt;")
         add("        int i;")
     if smooth:
-        add(f"        double Motion[{form.carry}];  /* velocity, acceleration"
-            f"{', jerk' if form.carry > 2 else ''} at the previous output */")
+        add(f"        double Motion[{form.carry}];  /* "
+            f"{', '.join(CARRIED[:form.carry])} at the previous output */")
         add("        double Duration, Scale, W;")
         add("        int Moving, m;")
     add("")
@@ -431,9 +431,6 @@ def export_c(shape="p5", *, name, retarget="restart", rate=None):
     >>> source.count("void RAMP_P7_")
     2
     """
-    if shape not in SHAPES:
-        raise ValueError(f"shape must be one of {', '.join(SHAPES)}; got "
-                         f"{shape!r}")
     form = ramp_form(shape, retarget)
     names = check_names(name)
     if rate is not None:
@@ -442,7 +439,8 @@ def export_c(shape="p5", *, name, retarget="restart", rate=None):
     command = (f"rampsys export-c --shape {form.shape} --retarget "
                f"{form.retarget} --name {','.join(names)}"
                + ("" if rate is None else f" --rate {rate}"))
-    parts = [_header(form, SHAPES[shape], names, rate, command, __version__)]
+    parts = [_header(form, get_shape(shape), names, rate, command,
+                     __version__)]
     parts += ["\n" + _function(form, n) for n in names]
     parts.append("\n#undef MODEL_RATE\n")
     return "".join(parts)

@@ -80,7 +80,8 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .ramp import _coefficients, clamp_ramp_time, ramp_form, ramp_signal
+from .ramp import (_coefficients, clamp_ramp_time, ramp_form, ramp_signal,
+                   total_cycles)
 
 __all__ = ["residuals", "rows", "step_horizon", "table_settling",
            "table_gain", "SETTLING_BAND"]
@@ -276,8 +277,7 @@ def _ramp_cycles(shape, ramp_time, rate):
     final value holds (`rampsys.ramp`): samples k = 1 .. N - 1 of its
     N = int(rate T) cycles, none for a step (N < 2, or no polynomial)."""
     form = ramp_form(shape) if isinstance(shape, str) else shape
-    N = int(rate * clamp_ramp_time(float(ramp_time))) \
-        if form.degree >= 0 else 0
+    N = total_cycles(form, float(ramp_time), rate)
     return N - 1 if N >= 2 else 0
 
 

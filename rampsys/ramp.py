@@ -56,16 +56,23 @@ from .shapes import SHAPES, get_shape
 from .signals import ramp_starts, signal_name, signal_names
 
 __all__ = ["STATICS", "POWER_ON", "MAX_RATE", "RAMP_TIME_MIN",
-           "RAMP_TIME_MAX", "RETARGETS", "Form", "ramp_cycle", "ramp_block",
-           "ramp_signal", "ramp_form", "statics", "power_on", "check_rate",
-           "check_retarget", "clamp_ramp_time"]
+           "RAMP_TIME_MAX", "RETARGETS", "CARRIED", "Form", "ramp_cycle",
+           "ramp_block", "ramp_signal", "ramp_form", "statics", "power_on",
+           "check_rate", "check_retarget", "clamp_ramp_time", "total_cycles"]
 
-#: Names of the statics of one channel, in state-vector order.
-STATICS = (
-    "ramp_timer", "total_ramp_cycles", "ramping", "started",
-    "previous_input", "previous_output", "final_output",
-    "rpc0", "rpc1", "rpc2", "rpc3", "rpc4", "rpc5",
-)
+# The statics every shape keeps, before its polynomial's coefficients.
+_HEAD = ("ramp_timer", "total_ramp_cycles", "ramping", "started",
+         "previous_input", "previous_output", "final_output")
+
+
+def _statics(degree):
+    # The one place the layout is spelled: the head, then rpc0..rpcn (none
+    # for a shape that jumps, degree -1).
+    return _HEAD + tuple(f"rpc{i}" for i in range(degree + 1))
+
+
+#: Names of the statics of one channel (the p5's), in state-vector order.
+STATICS = _statics(5)
 
 #: The statics of one channel at power-on.
 POWER_ON = (0.0,) * len(STATICS)
@@ -103,6 +110,10 @@ def _reject(signal, value, t, why):
 #: What a change of the desired value mid-ramp does: start afresh from the
 #: current output as if from rest (the listing), or carry on smoothly.
 RETARGETS = ("restart", "smooth")
+
+#: The derivatives a smooth retarget carries, in order: a `Form` of carry c
+#: carries ``CARRIED[:c]``.
+CARRIED = ("velocity", "acceleration", "jerk")
 
 
 class Form(NamedTuple):
@@ -262,8 +273,7 @@ def statics(shape="p5"):
     >>> len(statics("p5")), len(statics("p7")), statics("step")[-1]
     (13, 15, 'final_output')
     """
-    degree = ramp_form(shape).degree
-    return STATICS[:7] + tuple(f"rpc{i}" for i in range(degree + 1))
+    return _statics(ramp_form(shape).degree)
 
 
 def power_on(shape="p5"):
@@ -271,11 +281,17 @@ def power_on(shape="p5"):
     return (0.0,) * len(statics(shape))
 
 
-def _sample(c, k, total, rate):
+def _centred_time(k, total, rate):
     # Cycle k of a ramp of N = total cycles: centred time tt from -N to +N
-    # half-cycles, in s, then Horner's rule from the top, as the listing.
+    # half-cycles, in s, in the listing's operations (and the exported C's),
+    # so that every caller rounds exactly as the front end does.
     tt = 2.0 * k - total
-    tt = (0.5 * tt) / (1.0 * rate)
+    return (0.5 * tt) / (1.0 * rate)
+
+
+def _sample(c, k, total, rate):
+    # The ramp c at its cycle k: Horner's rule from the top, as the listing.
+    tt = _centred_time(k, total, rate)
     y = c[-1]
     for coefficient in c[-2::-1]:
         y = y * tt + coefficient
@@ -300,8 +316,7 @@ def _samples(c, first, count, total, rate):
 def _motion(form, c, k, total, rate):
     # Velocity, acceleration (, jerk) of the ramp c at its cycle k, the
     # previous output: each derivative of sum c_i tt^i by Horner's rule.
-    tt = 2.0 * k - total
-    tt = (0.5 * tt) / (1.0 * rate)
+    tt = _centred_time(k, total, rate)
     n = form.degree
     motion = []
     for m, slope in enumerate(form.slopes, start=1):
@@ -421,7 +436,7 @@ def ramp_cycle(statics, desired, ramp_time, rate, *, shape="p5",
     """
     form = ramp_form(shape, retarget)
     rate = check_rate(rate)
-    size = 8 + form.degree
+    size = len(_statics(form.degree))
     try:
         memory = [float(x) for x in statics]
     except (TypeError, ValueError):
@@ -465,7 +480,7 @@ def _cycle(statics, desired, ramp_time, rate, form, t, channel):
             motion = _motion(form, c, timer, total, rate) \
                 if form.carry and ramping else None
             timer = 0.0
-            total = float(int(rate * ramp)) if form.degree >= 0 else 0.0
+            total = float(total_cycles(form, ramp, rate))
             final = desired
             ramping = 1.0
             c = _start(form, prev_out, final, ramp, total, rate, motion, t,
@@ -508,6 +523,25 @@ def clamp_ramp_time(ramp_time):
     if ramp_time > RAMP_TIME_MAX:
         return RAMP_TIME_MAX
     return ramp_time
+
+
+def total_cycles(form, ramp_time, rate):
+    """N, the cycles of a ramp of `ramp_time` s: ``(int)(rate * T)``, as the C.
+
+    `ramp_time` is clamped first (`clamp_ramp_time`); a `Form` that jumps
+    (degree -1, the step) has N = 0 whatever the ramp time. `rate` is an
+    int (`check_rate`).
+
+    Examples
+    --------
+    >>> from rampsys.ramp import ramp_form, total_cycles
+    >>> total_cycles(ramp_form("p5"), 2.5, 4096), total_cycles(
+    ...     ramp_form("step"), 2.5, 4096), total_cycles(ramp_form(), 150, 10)
+    (10240, 0, 1000)
+    """
+    if form.degree < 0:
+        return 0
+    return int(rate * clamp_ramp_time(ramp_time))
 
 
 def _start(form, prev_out, final, ramp, total, rate, motion, t, channel):
@@ -593,7 +627,9 @@ def ramp_block(rate=4096, *, channels=1, shape="p5", retarget="restart",
     rate = check_rate(rate)
     n = check_channels(channels)
     form = ramp_form(shape, retarget)
-    names = statics(form.shape)
+    # from the form, not its shape's name: a Shape of one's own has none in
+    # SHAPES
+    names = _statics(form.degree)
     size = len(names)
     memo = [None]   # ((state bytes, input bytes), (next state, outputs))
 
@@ -728,7 +764,7 @@ def _channel_signal(desired, ramp_time, rate, form, channel):
         # still ramping on the cycle before: its output was cycle j - began
         motion = _motion(form, c, float(j - began), float(total), rate) \
             if form.carry and state[j - 1] == 0.0 else None
-        total = int(rate * ramp) if form.degree >= 0 else 0
+        total = total_cycles(form, ramp, rate)
         c = _start(form, float(value[j - 1]), final, ramp, float(total),
                    rate, motion, t, channel)
         began = j

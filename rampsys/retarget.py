@@ -17,7 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from .checks import is_real
-from .ramp import RETARGETS, check_retarget, clamp_ramp_time, ramp_signal
+from .ramp import (CARRIED, RETARGETS, check_retarget, clamp_ramp_time,
+                   ramp_form, ramp_signal, total_cycles)
 from .shapes import get_shape
 from .simulation import table_motion
 
@@ -122,8 +123,8 @@ class RetargetComparison:
                      "table| once holding at the target; late: the same over "
                      "the run's last half of settling")
         lines.append("restart: a fresh ramp from the current output, as if "
-                     "from rest (the front end's RAMP_P5); smooth: velocity "
-                     "and acceleration carried on")
+                     "from rest (the front end's RAMP_P5); smooth: "
+                     + _carried([r.shape for r in self.rows]))
         return "\n".join(lines)
 
     def plot(self, fraction=None, shape=None, *, file=None):
@@ -174,6 +175,22 @@ class RetargetComparison:
         if file:
             fig.savefig(file, dpi=110)
         return fig
+
+
+def _carried(shapes):
+    # What a smooth retarget carries on, from each shape's carry (the p7
+    # carries the jerk too), so the report cannot say less than it does.
+    groups = {}
+    # (no rows at all: say what the default shape, the p5, carries)
+    for shape in dict.fromkeys(shapes) or ("p5",):
+        names = CARRIED[:get_shape(shape).carry]
+        what = names[0] if len(names) == 1 else \
+            f"{', '.join(names[:-1])} and {names[-1]}"
+        groups.setdefault(what, []).append(shape)
+    if len(groups) == 1:
+        return f"{next(iter(groups))} carried on"
+    return "carried on, " + "; ".join(
+        f"{what} ({', '.join(names)})" for what, names in groups.items())
 
 
 def _fractions(fractions):
@@ -278,12 +295,12 @@ def compare_retarget(chain, step=1e-5, ramp_time=5.0, *, to=None,
     cycles = int(math.ceil(duration * rate)) + 1
     t = np.arange(cycles) / rate
     first = int(round(at * rate))
-    first_ramp = int(rate * ramp_time)
     # at rest at `start`: the state under a constant bias
     rest = chain.lifted[0].steady_state([start])
     late = cycles - int(settle / 2 * rate)
     rows, traces = [], {}
     for shape in shapes:
+        first_ramp = total_cycles(ramp_form(shape), ramp_time, rate)
         for fraction in fractions:
             change = first + max(1, int(round(fraction * first_ramp)))
             desired = np.full(cycles, start)

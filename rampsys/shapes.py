@@ -167,21 +167,19 @@ class Shape:
 #     V = e^(-sigma/2) |B(theta_d + i sigma)| / sqrt(1 - zeta^2),
 # theta_d = theta sqrt(1 - zeta^2), sigma = zeta theta: the symmetric
 # transform B at a complex frequency. With k = (theta_d + i sigma)/2 (so
-# Im k = sigma/2 >= 0), sin k and cos k grow as e^(Im k), which the factor
-# e^(-sigma/2) cancels; the helpers below return e^(-|Im k|) sin k and
-# e^(-|Im k|) cos k directly, so no intermediate overflows (sigma reaches
-# thousands for long, damped ramps) and, built from sin a, cos a, and
-# expm1 for the hyperbolic parts, they keep full relative accuracy for small
-# k as well.
+# Im k = sigma/2 >= 0), sin k grows as e^(Im k), which the factor
+# e^(-sigma/2) cancels; the helper below returns e^(-|Im k|) sin k
+# directly, so no intermediate overflows (sigma reaches thousands for long,
+# damped ramps) and, built from sin a, cos a, and expm1 for the hyperbolic
+# parts, it keeps full relative accuracy for small k as well.
 
 
-def _scaled_sin_cos(k):
+def _scaled_sin(k):
     a, y = k.real, k.imag
     decay = np.exp(-2 * np.abs(y))
     cosh = (1 + decay) / 2                           # e^-|y| cosh y
     sinh = np.sign(y) * (-np.expm1(-2 * np.abs(y))) / 2   # e^-|y| sinh y
-    return (np.sin(a) * cosh + 1j * np.cos(a) * sinh,
-            np.cos(a) * cosh - 1j * np.sin(a) * sinh)
+    return np.sin(a) * cosh + 1j * np.cos(a) * sinh
 
 
 def _frequency(theta, damping):
@@ -259,7 +257,7 @@ def _linear_residual(theta, damping=0.0):
     # p' = 1 on [0, 1]: B(Omega) = sin(k)/k, k = Omega/2; undamped
     # V = |sin(theta/2)/(theta/2)| (ramp_p5.md).
     k, root, finite = _frequency(theta, damping)
-    S, _ = _scaled_sin_cos(k)
+    S = _scaled_sin(k)
     return _finish(_sinc(k, S), root, finite)
 
 
@@ -270,7 +268,7 @@ def _cosine_residual(theta, damping=0.0):
     # B = pi^2 / (2 (pi + 2k)) * sin(z)/z, and |pi + 2k| >= pi for Re k >= 0.
     k, root, finite = _frequency(theta, damping)
     z = np.pi / 2 - k
-    S, _ = _scaled_sin_cos(z)           # |Im z| = Im k: the same scaling
+    S = _scaled_sin(z)           # |Im z| = Im k: the same scaling
     return _finish(np.pi**2 / (2 * (np.pi + 2 * k)) * _sinc(z, S),
                    root, finite)
 

@@ -283,6 +283,27 @@ def test_block_in_an_interconnect_with_a_linear_system():
     assert same_bits(resp.outputs[1], state)
 
 
+def test_block_runs_a_shape_of_ones_own_as_the_cycle_does():
+    # A Shape that is no key of SHAPES (a renamed copy of the p7): the block
+    # lays out its statics from the shape itself, as ramp_cycle does.
+    import dataclasses
+
+    from rampsys.shapes import SHAPES
+    mine = dataclasses.replace(SHAPES["p7"], name="p7-mine")
+    rate = 256
+    block = ramp_block(rate, shape=mine)
+    assert block.nstates == 15
+    desired = step_schedule(400, 10, 0.0, 1e-6)
+    t = np.arange(400) / rate
+    resp = ct.input_output_response(block, t, [desired, np.full(400, 1.0)])
+    x, values = (0.0,) * 15, []
+    for d in desired.tolist():
+        x, v, _ = ramp_cycle(x, d, 1.0, rate, shape=mine)
+        values.append(v)
+    assert same_bits(resp.outputs[0], values)
+    assert same_bits(values, ramp_signal(desired, 1.0, rate, shape="p7")[0])
+
+
 # --- against the C -------------------------------------------------------------
 
 def test_bit_exact_against_the_stored_c_reference():
